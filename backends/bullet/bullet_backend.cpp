@@ -28,7 +28,7 @@
 #include "scene.hpp"
 #include "simulation.hpp"
 #include "soft_hand.hpp"
-#include "wrist_camera.hpp"
+#include "camera_module.hpp"  // the wrist camera, loaded on demand
 
 namespace haptel::bullet {
 namespace {
@@ -292,7 +292,7 @@ class BulletBackend final : public sdk::Backend {
         cs.video_path = (fs::path(out) / cfg_.camera_video).string();
         cs.png_path = (fs::path(out) / "camera.png").string();
       }
-      camera_ = std::make_unique<WristCamera>(cs);
+      camera_ = std::make_unique<LoadedCamera>(cs);
       drawables_.reserve(128);
       frame_every_ = std::max<int64_t>(1, std::llround(1e9 / cfg_.camera_rate_hz));
     }
@@ -444,7 +444,7 @@ class BulletBackend final : public sdk::Backend {
   std::vector<Aggregate> agg_;
   std::size_t n_agg_ = 0;
   // Camera.
-  std::unique_ptr<WristCamera> camera_;
+  std::unique_ptr<LoadedCamera> camera_;
   int camera_body_ = -1;
   Eigen::Isometry3d T_L_cam_ = Eigen::Isometry3d::Identity();
   std::vector<Drawable> drawables_;

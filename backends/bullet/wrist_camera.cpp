@@ -304,7 +304,7 @@ WristCamera::~WristCamera() {
   }
 }
 
-void WristCamera::render(const std::vector<Drawable>& scene, const Eigen::Isometry3d& T_B_C) {
+void WristCamera::render(std::span<const Drawable> scene, const Eigen::Isometry3d& T_B_C) {
   const auto t0 = std::chrono::steady_clock::now();
   gl_->ctx->make_current();
   glBindFramebuffer(GL_FRAMEBUFFER, gl_->ctx->fbo);

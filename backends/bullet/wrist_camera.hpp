@@ -1,6 +1,8 @@
 // The wrist camera: renders the simulated scene offscreen with OpenGL on whatever EGL offers (Mesa's
 // llvmpipe on a machine without a GPU, a GPU's driver when there is one), writes every frame into a
-// video file and the latest one as a PNG. No window, no X server.
+// video file and the latest one as a PNG. No window, no X server. Built into its own module
+// (libbullet_camera.so, camera_module.hpp): the plug-in loads it, and OpenCV with it, only when the
+// camera is on.
 //
 // Camera frame C (OpenCV convention): z = optical axis (forward), x = image right, y = image down.
 #pragma once
@@ -8,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -38,7 +41,7 @@ class WristCamera {
   WristCamera& operator=(const WristCamera&) = delete;
 
   // Renders `scene` seen from T_B_C into the frame buffer, then hands the frame to the video writer.
-  void render(const std::vector<Drawable>& scene, const Eigen::Isometry3d& T_B_C);
+  void render(std::span<const Drawable> scene, const Eigen::Isometry3d& T_B_C);
   // The last frame, RGB, row 0 at the top, width × height × 3 bytes.
   const std::vector<uint8_t>& rgb() const { return rgb_; }
   int width() const { return settings_.width; }
