@@ -12,3 +12,6 @@ add_dependencies(test_bench_run bullet_backend)
 haptel_add_test(test_bench_cli SOURCES test_bench_cli.cpp LIBRARIES nlohmann_json::nlohmann_json)
 target_compile_definitions(test_bench_cli PRIVATE "HAPTEL_BINARY=\"$<TARGET_FILE:haptel>\"")
 add_dependencies(test_bench_cli haptel bullet_backend)
+# The pruned ground-truth query against the exhaustive one, in shipped scenes.
+haptel_add_test(test_truth_pruning SOURCES test_truth_pruning.cpp LIBRARIES haptel_truth)
+target_compile_definitions(test_truth_pruning PRIVATE ${_urdf} "HAPTEL_ASSET_DIR=\"${PROJECT_SOURCE_DIR}/assets\"")

@@ -1,11 +1,12 @@
-// FCL side of the ground truth. The scene objects sit in a DynamicAABBTree manager; each robot primitive
-// is one query against it. The manager visits objects nearest-AABB first and prunes with the bound the
-// callback returns, which is kept at max(min(best, cutoff), ε): every object within ε of the primitive is
-// still visited (so no contact is missed behind a deeper one), and objects farther than the best distance
-// found so far, or than the cutoff, cost no narrowphase.
+// FCL side of the ground truth. Exact FCL queries are made only where they can change the answer: per
+// link, every (shape, object) pair gets a cheap conservative lower bound on its distance (the larger of
+// the AABB gap and the bounding-sphere gap, from the current poses); the pairs are visited in order of
+// increasing bound and the visit stops once the bound exceeds max(best exact distance so far, ε). So
+// every pair closer than ε (a contact) is still queried, the link's minimum distance and nearest object
+// are those of the exhaustive computation (query_exhaustive(), which the tests compare against), and far
+// pairs cost a few flops instead of a GJK. A link in free space typically costs one or two GJK calls.
 #include "truth/contact_world.hpp"
 
-#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -70,10 +71,21 @@ Eigen::Vector3d deepest_point(const Primitive& p, const Eigen::Isometry3d& T_B_G
   return T_B_G * x;
 }
 
-// What an FCL object stands for; FCL hands our objects back to the callback as CollisionObject*.
-struct Tag {
-  bool robot = false;
-  int index = -1;  // robot shape index or scene object index
+// Radius of the smallest sphere about the primitive's origin that holds it (FCL centres its shapes).
+double bounding_radius(const Primitive& p) {
+  switch (p.kind) {
+    case Primitive::Box: return 0.5 * p.size.norm();
+    case Primitive::Cylinder: return std::hypot(p.size.x(), 0.5 * p.size.y());
+    case Primitive::Sphere: return p.size.x();
+    case Primitive::Capsule: return p.size.x() + 0.5 * p.size.y();
+  }
+  return 0.0;
+}
+
+// A pair waiting for its exact query, with its lower bound.
+struct Candidate {
+  double bound = 0.0;
+  int shape = -1, object = -1;
 };
 
 }  // namespace
@@ -83,10 +95,11 @@ struct ContactWorld::Impl {
   std::vector<SceneShape> scene;
   int n_links = 0;
   WorldOptions options;
-  std::vector<Tag> robot_tags, scene_tags;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> robot_objects, scene_objects;
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> robot_geometry;
-  fcl::DynamicAABBTreeCollisionManagerd manager;
+  std::vector<double> robot_radius, scene_radius;  // bounding spheres about the shapes' origins
+  std::vector<std::vector<int>> link_shapes;       // [link] -> robot shape indices
+  std::vector<Candidate> candidates;                // capacity: the most pairs a link has (no allocation per query)
   std::vector<char> pair_ignored;  // [link * n_objects + object]
   std::vector<char> link_ignored;
   // Narrowphase, two cases:
@@ -99,14 +112,6 @@ struct ContactWorld::Impl {
   //    exactly parallel faces), and the ground truth must never take the runtime down.
   fcl::DistanceRequestd apart_request{true, false, 0.0, 0.0, 1e-9, fcl::GST_INDEP};
   fcl::CollisionRequestd overlap_request{1, true, 1, false, true, fcl::GST_LIBCCD};
-
-  // Per-query state the callback fills.
-  struct Query {
-    Impl* world = nullptr;
-    int shape = -1;
-    double best = 0.0;  // smallest distance of this primitive found so far
-    LinkContacts* link = nullptr;
-  };
 
   bool pair_off(int link, int object) const {
     return link_ignored[static_cast<std::size_t>(link)] != 0 ||
@@ -136,24 +141,25 @@ struct ContactWorld::Impl {
     return d.norm() > 1e-12 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::UnitZ();
   }
 
-  static bool on_pair(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data, double& bound) {
-    auto& q = *static_cast<Query*>(data);
-    Impl& w = *q.world;
-    const Tag* ta = static_cast<const Tag*>(a->getUserData());
-    const Tag* tb = static_cast<const Tag*>(b->getUserData());
-    fcl::CollisionObjectd* link_obj = ta->robot ? a : b;
-    fcl::CollisionObjectd* obj = ta->robot ? b : a;
-    const int object = (ta->robot ? tb : ta)->index;
-    const int link = w.robot[static_cast<std::size_t>(q.shape)].link;
-    const double cutoff = w.options.distance_cutoff;
-    const double eps = w.options.epsilon;
-    auto keep_bound = [&] { bound = std::max(std::min(q.best, cutoff), eps); };
-    if (w.pair_off(link, object) || link_obj->getAABB().distance(obj->getAABB()) > std::max(cutoff, eps)) {
-      keep_bound();
-      return false;
-    }
+  // Lower bound on the distance between placed robot shape `shape` and scene object `object`: neither
+  // the AABB gap nor the gap between the bounding spheres can exceed the true distance.
+  double lower_bound(int shape, int object) const {
+    const auto& a = *robot_objects[static_cast<std::size_t>(shape)];
+    const auto& b = *scene_objects[static_cast<std::size_t>(object)];
+    const double aabb = a.getAABB().distance(b.getAABB());
+    const double sphere = (a.getTranslation() - b.getTranslation()).norm() - robot_radius[static_cast<std::size_t>(shape)] -
+                          scene_radius[static_cast<std::size_t>(object)];
+    return std::max(aabb, sphere);
+  }
+
+  // The exact query of one pair (both placed), folded into the link's result: its distance (signed),
+  // and a contact point when closer than ε.
+  void evaluate_pair(int shape, int object, LinkContacts& lc) {
+    const fcl::CollisionObjectd* link_obj = robot_objects[static_cast<std::size_t>(shape)].get();
+    const fcl::CollisionObjectd* obj = scene_objects[static_cast<std::size_t>(object)].get();
+    const double eps = options.epsilon;
     fcl::DistanceResultd res;
-    fcl::distance(link_obj, obj, w.apart_request, res);
+    fcl::distance(link_obj, obj, apart_request, res);
     ContactPoint cp;
     double d = res.min_distance;
     if (d > 0.0) {
@@ -164,23 +170,20 @@ struct ContactWorld::Impl {
       // Overlapping (the unsigned query reports no distance then). FCL's contact: depth, normal from o1
       // (the link) to o2 (the object), point midway between the two surfaces.
       fcl::CollisionResultd cres;
-      fcl::collide(link_obj, obj, w.overlap_request, cres);
+      fcl::collide(link_obj, obj, overlap_request, cres);
       if (cres.numContacts() > 0 && cres.getContact(0).normal.norm() > 0.5) {
         const auto& c = cres.getContact(0);
         const Eigen::Vector3d n = c.normal.normalized();
         d = -std::max(0.0, c.penetration_depth);
         cp.n_B = -n;
         // The link's deepest point inside the object, along the normal into the object.
-        const RobotShape& shape = w.robot[static_cast<std::size_t>(q.shape)];
-        cp.p_B = deepest_point(shape.primitive, link_obj->getTransform(), n, c.pos);
+        cp.p_B = deepest_point(robot[static_cast<std::size_t>(shape)].primitive, link_obj->getTransform(), n, c.pos);
       } else {
         d = 0.0;  // touching within the solvers' tolerance
         cp.p_B = res.nearest_points[0];
         cp.n_B = fallback_normal(*link_obj, res.nearest_points[1]);
       }
     }
-    q.best = std::min(q.best, d);
-    LinkContacts& lc = *q.link;
     if (d < lc.min_distance) {
       lc.min_distance = d;
       lc.nearest_object = object;
@@ -188,12 +191,23 @@ struct ContactWorld::Impl {
     if (d < eps) {
       cp.distance = d;
       cp.object = object;
-      cp.shape = q.shape;
+      cp.shape = shape;
       lc.in_contact = true;
       add_point(lc, cp);
     }
-    keep_bound();
-    return false;
+  }
+
+  // Places the link's shapes at T_B_L and resets its result.
+  void place_link(int link, const Eigen::Isometry3d& T_B_L, LinkContacts& lc) {
+    lc.in_contact = false;
+    lc.n_points = 0;
+    lc.min_distance = options.distance_cutoff;
+    lc.nearest_object = -1;
+    for (int i : link_shapes[static_cast<std::size_t>(link)]) {
+      auto& obj = *robot_objects[static_cast<std::size_t>(i)];
+      obj.setTransform(T_B_L * robot[static_cast<std::size_t>(i)].T_L_G);
+      obj.computeAABB();
+    }
   }
 };
 
@@ -215,27 +229,23 @@ ContactWorld::ContactWorld(std::vector<RobotShape> robot, std::vector<SceneShape
   w.scene = std::move(scene);
   w.n_links = n_links;
   w.options = options;
-  w.robot_tags.resize(w.robot.size());
-  w.scene_tags.resize(w.scene.size());
+  w.link_shapes.resize(static_cast<std::size_t>(n_links));
+  std::size_t most_shapes = 0;
   for (std::size_t i = 0; i < w.robot.size(); ++i) {
-    w.robot_tags[i] = {true, static_cast<int>(i)};
     w.robot_geometry.push_back(make_geometry(w.robot[i].primitive));
     w.robot_objects.push_back(std::make_unique<fcl::CollisionObjectd>(w.robot_geometry.back()));
-    w.robot_objects.back()->setUserData(&w.robot_tags[i]);
+    w.robot_radius.push_back(bounding_radius(w.robot[i].primitive));
+    auto& shapes = w.link_shapes[static_cast<std::size_t>(w.robot[i].link)];
+    shapes.push_back(static_cast<int>(i));
+    most_shapes = std::max(most_shapes, shapes.size());
   }
-  std::vector<fcl::CollisionObjectd*> objs;
   for (std::size_t i = 0; i < w.scene.size(); ++i) {
-    w.scene_tags[i] = {false, static_cast<int>(i)};
     auto o = std::make_unique<fcl::CollisionObjectd>(make_geometry(w.scene[i].primitive), w.scene[i].T_B_O);
     o->computeAABB();
-    o->setUserData(&w.scene_tags[i]);
-    objs.push_back(o.get());
     w.scene_objects.push_back(std::move(o));
+    w.scene_radius.push_back(bounding_radius(w.scene[i].primitive));
   }
-  if (!objs.empty()) {
-    w.manager.registerObjects(objs);
-    w.manager.setup();
-  }
+  w.candidates.reserve(most_shapes * w.scene.size());
   w.pair_ignored.assign(static_cast<std::size_t>(n_links) * w.scene.size(), 0);
   w.link_ignored.assign(static_cast<std::size_t>(n_links), 0);
 }
@@ -276,7 +286,6 @@ void ContactWorld::set_object_pose(int object, const Eigen::Isometry3d& T_B_O) {
   auto& o = *w.scene_objects[static_cast<std::size_t>(object)];
   o.setTransform(T_B_O);
   o.computeAABB();
-  w.manager.update(&o);
 }
 
 Eigen::Isometry3d ContactWorld::object_pose(int object) const {
@@ -284,30 +293,46 @@ Eigen::Isometry3d ContactWorld::object_pose(int object) const {
 }
 
 void ContactWorld::query(const std::vector<Eigen::Isometry3d>& T_B_L, std::vector<LinkContacts>& out) {
+  query_impl(T_B_L, out, false);
+}
+
+void ContactWorld::query_exhaustive(const std::vector<Eigen::Isometry3d>& T_B_L, std::vector<LinkContacts>& out) {
+  query_impl(T_B_L, out, true);
+}
+
+void ContactWorld::query_impl(const std::vector<Eigen::Isometry3d>& T_B_L, std::vector<LinkContacts>& out, bool exhaustive) {
   Impl& w = *impl_;
   if (static_cast<int>(T_B_L.size()) < w.n_links)
     throw TruthError("ground truth: " + std::to_string(T_B_L.size()) + " link poses for " +
                      std::to_string(w.n_links) + " links");
   out.resize(static_cast<std::size_t>(w.n_links));
-  for (auto& lc : out) {
-    lc.in_contact = false;
-    lc.n_points = 0;
-    lc.min_distance = w.options.distance_cutoff;
-    lc.nearest_object = -1;
-  }
-  if (w.scene.empty()) return;
-  Impl::Query q;
-  q.world = &w;
-  for (std::size_t i = 0; i < w.robot.size(); ++i) {
-    const int link = w.robot[i].link;
-    if (w.link_ignored[static_cast<std::size_t>(link)]) continue;
-    auto& obj = *w.robot_objects[i];
-    obj.setTransform(T_B_L[static_cast<std::size_t>(link)] * w.robot[i].T_L_G);
-    obj.computeAABB();
-    q.shape = static_cast<int>(i);
-    q.best = std::numeric_limits<double>::max();
-    q.link = &out[static_cast<std::size_t>(link)];
-    w.manager.distance(&obj, &q, &Impl::on_pair);
+  const double cutoff = w.options.distance_cutoff, eps = w.options.epsilon;
+  const int n_objects = static_cast<int>(w.scene.size());
+  for (int link = 0; link < w.n_links; ++link) {
+    LinkContacts& lc = out[static_cast<std::size_t>(link)];
+    w.place_link(link, T_B_L[static_cast<std::size_t>(link)], lc);
+    if (w.link_ignored[static_cast<std::size_t>(link)] || n_objects == 0) continue;
+    if (exhaustive) {  // every pair not ignored, no bound (the reference the tests compare against)
+      for (int i : w.link_shapes[static_cast<std::size_t>(link)])
+        for (int o = 0; o < n_objects; ++o)
+          if (!w.pair_off(link, o)) w.evaluate_pair(i, o, lc);
+      continue;
+    }
+    // The pairs that may lie within the cutoff (or ε), nearest bound first.
+    w.candidates.clear();
+    for (int i : w.link_shapes[static_cast<std::size_t>(link)])
+      for (int o = 0; o < n_objects; ++o) {
+        if (w.pair_off(link, o)) continue;
+        const double bound = w.lower_bound(i, o);
+        if (bound <= std::max(cutoff, eps)) w.candidates.push_back({bound, i, o});
+      }
+    std::sort(w.candidates.begin(), w.candidates.end(),
+              [](const Candidate& a, const Candidate& b) { return a.bound < b.bound; });
+    for (const Candidate& c : w.candidates) {
+      // Past this bound no pair can be nearer than the best found nor closer than ε.
+      if (c.bound > std::max(lc.min_distance, eps)) break;
+      w.evaluate_pair(c.shape, c.object, lc);
+    }
   }
 }
 

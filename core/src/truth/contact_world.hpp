@@ -1,6 +1,6 @@
 // FCL 0.7 collision world of the ground truth: one collision object per robot collision primitive, placed
-// at the links' poses each query, against the scene's objects held in a broadphase manager (dynamic AABB
-// tree, ../shared/design/build-notes.md §6).
+// at the links' poses each query, against the scene's objects. Per link, exact queries only for the pairs
+// whose cheap lower bound (AABB / bounding-sphere gap) says they can change the answer (contact_world.cpp).
 //
 // Per link a query reports: in contact or not (penetrating, or closer than ε to an object), up to
 // kMaxPointsPerLink contact points with their normals and objects (deepest first), and otherwise the
@@ -77,6 +77,9 @@ class ContactWorld {
   // Places each link at T_B_L[link] (n_links poses) and fills out[link] for every link. `out` is resized
   // to n_links (allocates only the first time when the same vector is passed every cycle).
   void query(const std::vector<Eigen::Isometry3d>& T_B_L, std::vector<LinkContacts>& out);
+  // The same answer from an exact query of every pair not ignored (no pruning): the reference the tests
+  // hold query() to. Slow; not for the loop.
+  void query_exhaustive(const std::vector<Eigen::Isometry3d>& T_B_L, std::vector<LinkContacts>& out);
 
   // Smallest distance between the shapes of two links at least `min_link_gap` apart in the chain (self
   // collision check for planners; adjacent links overlap at their joints by design). Saturates at the
@@ -84,6 +87,8 @@ class ContactWorld {
   double self_distance(const std::vector<Eigen::Isometry3d>& T_B_L, int min_link_gap) const;
 
  private:
+  void query_impl(const std::vector<Eigen::Isometry3d>& T_B_L, std::vector<LinkContacts>& out, bool exhaustive);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
