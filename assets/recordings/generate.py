@@ -10,6 +10,9 @@ Writes, next to this script (or to --out-dir):
   grasp_lift.csv           a shorter reach, then g_h ramps to 0.8*pi (the SoftHand closes), then a lift
   reach_clutch_leap.jsonl  the reach again as Leap v6 frames (device frame, mm, clutch as pinch), the
                            format `haptel record leap` writes; tests check it plays exactly like the CSV
+  sweep_loop.csv           one clutched closed loop of the hand down among the obstacles and back to
+                           where it started, released at both ends: played with `loop: true` it repeats
+                           for as long as a trial runs (`haptel bench sim --runtime` times it)
 
 Frames (plugins/input_leap/README.md "Frames"): L is the tracker frame, right-handed, metres, origin at
 the Leap's top centre, x to the operator's right, y away from the operator, z up. H is the hand frame:
@@ -26,6 +29,17 @@ import argparse
 import json
 import math
 import os
+
+# The sweep's corners, in H (= E at the start pose: x down, y to the robot's left, z forward), m, for the
+# shipped cluttered scenes. At the start pose the lowest point of the simulated SoftHand is its open
+# thumb, hanging 7.5 cm below the palm at about (0.60, 0.11, 0.327) m in B, right above where both
+# targets' walls (tops at 0.22 m) run. The hand travels 0.09 m down (thumb 1.7 cm above the walls) and
+# drops to 0.107 m down (thumb a few mm into a wall's top: 0.104 m misses, 0.11 m trips a protective
+# stop on the hard walls) to rub along target B's wall (x 0.32-0.62 m, left) and then target A's wall
+# (y -0.31-0.01 m, right), back and forth twice each. The fingertips and the
+# wrist stay above the pillars and the walls. Each scene feels one wall.
+SWEEP_WAYPOINTS_H = ("0.09,0.056,0;0.107,0.056,0;0.107,0.056,-0.12;0.107,0.056,0;0.107,0.056,-0.12;0.09,0.056,-0.12;"
+                     "0.09,-0.159,0;0.107,-0.159,0;0.107,-0.359,0;0.107,-0.159,0;0.107,-0.359,0;0.09,-0.359,0")
 
 # Palm down, fingers forward: x_H = (1,0,0), y_H = (0,0,-1), z_H = (0,1,0) in L (columns of R_L_H0).
 R_L_H0 = ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, -1.0, 0.0))  # rows
@@ -101,6 +115,28 @@ def reach_strokes(tl, displacement_H, strokes, move_s, return_s):
         if k + 1 < strokes:
             tl.move(return_s, scale(d_L, -1.0))
             tl.hold(0.25)
+
+
+def sweep_loop(tl, waypoints_H, speed):
+    """Clutch, visit the waypoints (displacements from the start, in H = in E) one min-jerk segment each
+    at a mean speed of `speed` (at least 0.5 s a segment), come back to the start, release. The path is
+    closed, so every pass leaves the hand, and the robot following it (Eq. 5), where the pass began: a
+    looped recording does not drift."""
+    tl.set_clutch(True)
+    tl.hold(0.25)
+    at_H = (0.0, 0.0, 0.0)
+    for w_H in list(waypoints_H) + [(0.0, 0.0, 0.0)]:
+        step_H = add(w_H, scale(at_H, -1.0))
+        length = math.sqrt(sum(c * c for c in step_H))
+        tl.move(max(0.5, length / speed), mat_vec(R_L_H0, step_H))
+        at_H = w_H
+    tl.hold(0.25)
+    tl.set_clutch(False)
+
+
+def waypoints(text):
+    """'x,y,z;x,y,z;...' -> a list of 3-vectors."""
+    return [vec3(part) for part in text.split(";") if part.strip()]
 
 
 def csv_text(name, tl, rate_hz, params):
@@ -196,6 +232,11 @@ def main():
     ap.add_argument("--leap-rate", type=float, default=20.0, help="Leap frames per second")
     ap.add_argument("--move-s", type=float, default=2.0, help="duration of one clutched stroke")
     ap.add_argument("--return-s", type=float, default=1.5, help="duration of the hand's way back, released")
+    # The sweep (robot at the shipped scenes' start pose: E has x down, y to the robot's left, z forward,
+    # so a waypoint (down, left, forward) of the hand is the same displacement of the end effector).
+    ap.add_argument("--sweep-waypoints-H", type=waypoints, default=waypoints(SWEEP_WAYPOINTS_H),
+                    help="the sweep's corners as displacements from the start in H (= in E), m: 'x,y,z;x,y,z;...'")
+    ap.add_argument("--sweep-speed", type=float, default=0.08, help="mean speed of the hand along the sweep, m/s")
     a = ap.parse_args()
 
     # Reach into the clutter with clutch presses.
@@ -230,10 +271,19 @@ def main():
                     ("lift_H_m", fmt3(a.lift_H)), ("g_h_closed_rad", "%.6f" % g_closed),
                     ("start_L_m", fmt3(a.start_L))]
 
+    # A closed loop among the obstacles, for looped playback.
+    sweep = Timeline(a.start_L, a.g_open)
+    sweep.hold(0.5)
+    sweep_loop(sweep, a.sweep_waypoints_H, a.sweep_speed)
+    sweep.hold(0.5)
+    sweep_params = [("waypoints_H_m", ";".join(fmt3(w) for w in a.sweep_waypoints_H)),
+                    ("speed_m_s", "%g" % a.sweep_speed), ("start_L_m", fmt3(a.start_L)), ("g_h_rad", "%g" % a.g_open)]
+
     files = {
         "reach_clutch.csv": csv_text("reach_clutch", reach, a.rate, reach_params),
         "grasp_lift.csv": csv_text("grasp_lift", grasp, a.rate, grasp_params),
         "reach_clutch_leap.jsonl": leap_frames_text(reach, a.leap_rate),
+        "sweep_loop.csv": csv_text("sweep_loop", sweep, a.rate, sweep_params),
     }
     for name, text in files.items():
         path = os.path.join(a.out_dir, name)

@@ -63,6 +63,31 @@ TEST(BenchSimCli, RuntimeModeTimesAWholeTrial) {
   EXPECT_GE(j["outside_backend_s"].get<double>(), 0.0);
 }
 
+// The runtime mode's steady state: one trial of the looped sweep recording, which reaches the hard
+// wall of target B after ~3 s and rubs along it without a protective stop; the wall time splits into
+// setup + loop + shutdown, and the runtime's own per-cycle work is what the loop spent outside the
+// backend.
+TEST(BenchSimCli, RuntimeModeIsOneTrialOfTheLoopedSweepWithContactsAndSplitsTheWallTime) {
+  const CliRun r = haptel("bench sim --scene scenes/hard_target_b.yaml --seconds 6 --runtime --json", false);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["trials"].get<int>(), 1) << j["outcome"];
+  EXPECT_EQ(j["outcome"], "timeout") << "no protective stop, no early end";
+  EXPECT_EQ(j["cycles"].get<long long>(), 750);
+  EXPECT_GT(j["contact_cycles"].get<long long>(), 50) << "the hand rubs the wall";
+  EXPECT_NE(j["motion"].get<std::string>().find("sweep_loop.csv looped"), std::string::npos);
+  const double wall = j["wall_s"].get<double>(), setup = j["setup_s"].get<double>(), loop = j["loop_s"].get<double>(),
+               shutdown = j["shutdown_s"].get<double>(), backend = j["backend_s"].get<double>();
+  EXPECT_GT(setup, 0.0);
+  EXPECT_GT(loop, 0.0);
+  EXPECT_GE(shutdown, 0.0);
+  EXPECT_NEAR(setup + loop + shutdown, wall, 1e-3);
+  EXPECT_LT(backend, loop);
+  EXPECT_NEAR(j["runtime_us_per_cycle"].get<double>(), 1e6 * (loop - backend) / 750.0, 0.15) << "JSON seconds carry 4 decimals";
+  EXPECT_NEAR(j["real_time_factor"].get<double>(), 6.0 / wall, 0.01 * 6.0 / wall + 0.01);
+  EXPECT_GT(j["steady_real_time_factor"].get<double>(), j["real_time_factor"].get<double>());
+}
+
 TEST(BenchSimCli, MissingSceneIsUsageWithAReason) {
   const CliRun r = haptel("bench sim --scene no_such_scene.yaml --seconds 1");
   EXPECT_EQ(r.code, 2);

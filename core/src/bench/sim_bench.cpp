@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "log/log_row.hpp"
 #include "loop/runtime.hpp"
 #include "model/robot_model.hpp"
 #include "plugin/instances.hpp"
@@ -232,7 +233,15 @@ SimBenchResult backend_mode(const SimBenchOptions& o, const std::string& scene, 
   return r;
 }
 
+// The recording the runtime mode plays when no --config is given: a closed loop of the hand among the
+// obstacles, released at both ends, looped, so one trial keeps moving with contacts for as long as it
+// runs (assets/recordings/README.md). The default config's own recording ends in a protective stop
+// after ~6 s (it pushes the wrist into the foam wall): a rate measured over back-to-back 6 s trials is
+// mostly setup, not the steady state of a trial in the scene.
+constexpr const char* kRuntimeRecording = "recordings/sweep_loop.csv";
+
 SimBenchResult runtime_mode(const SimBenchOptions& o, const std::string& scene) {
+  using Sec = std::chrono::duration<double>;
   SimBenchResult r;
   r.mode = "runtime";
   r.scene = scene;
@@ -240,8 +249,10 @@ SimBenchResult runtime_mode(const SimBenchOptions& o, const std::string& scene) 
   r.physics_steps = 0;
   r.physics_s = r.camera_render_s = r.camera_video_s = r.backend_other_s = 0;
   r.camera_frames = 0;
+  r.motion = o.config.empty() ? std::string(kRuntimeRecording) + " looped (the default config otherwise)" : "the trial config's own input";
   double backend_wall = 0;
-  // Trials back to back until the simulated time is covered (a trial may end early: success, a stop).
+  // One trial covering the simulated time; should it still end early (success, a stop), the next one
+  // starts, as an experiment would.
   while (r.seconds < o.seconds - 1e-9) {
     TempDir tmp;
     loop::RunOptions ro;
@@ -251,16 +262,38 @@ SimBenchResult runtime_mode(const SimBenchOptions& o, const std::string& scene) 
     ro.mode = "fast";
     ro.overrides = {"scene=" + scene, std::string("backend.camera=") + (o.camera ? "true" : "false"),
                     "run.seed=" + std::to_string(o.seed + static_cast<uint64_t>(r.trials))};
+    if (o.config.empty()) {
+      ro.overrides.push_back(std::string("input.file=") + kRuntimeRecording);
+      ro.overrides.push_back("input.loop=true");
+    }
     std::ostringstream progress;
     ro.progress = &progress;
+    // The loop's own span: from the end of the first cycle to the end of the last (the observer runs
+    // after each cycle's work). Setup (config, plug-ins, model, worlds) is what precedes the first cycle,
+    // shutdown (closing the log, the video) what follows the last.
+    Clock::time_point first{}, last{};
+    long long contact_cycles = 0;
+    ro.on_cycle = [&](const loop::CycleView& v) {
+      last = Clock::now();
+      if (v.cycle == 0) first = last;
+      if (v.row[log::col::gt_arm] > 0 || v.row[log::col::gt_hand] > 0) ++contact_cycles;
+    };
     log::TrialSummary summary;
     std::string error;
+    const auto t_call = Clock::now();
     const int code = loop::run_trial(ro, summary, error);
+    const auto t_done = Clock::now();
     if (code == loop::kExitUsage) throw std::runtime_error(error);
     if (!(summary.duration_s > 0)) throw std::runtime_error("the trial ran no time: " + summary.outcome + " " + error);
     ++r.trials;
     r.seconds += summary.duration_s;
-    r.wall_s += summary.wall_s;
+    r.wall_s += Sec(t_done - t_call).count();  // everything: setup, the loop, shutdown
+    r.cycles += static_cast<long long>(summary.cycles);
+    r.contact_cycles += contact_cycles;
+    // The first cycle's own work counts as setup (it is a few tens of us).
+    r.setup_s += Sec(first - t_call).count();
+    r.loop_s += Sec(last - first).count();
+    r.shutdown_s += Sec(t_done - last).count();
     r.outcome += (r.outcome.empty() ? "" : "; ") + summary.outcome + (summary.outcome_detail.empty() ? "" : " (" + summary.outcome_detail + ")");
     std::ifstream profile(tmp.path / "bullet_profile.txt");
     std::string line;
@@ -280,7 +313,11 @@ SimBenchResult runtime_mode(const SimBenchOptions& o, const std::string& scene) 
     }
   }
   r.real_time_factor = r.wall_s > 0 ? r.seconds / r.wall_s : 0;
+  r.steady_real_time_factor = r.loop_s > 0 ? r.seconds / r.loop_s : 0;
   r.outside_backend_s = r.wall_s - backend_wall;
+  r.backend_s = backend_wall;
+  // Per control cycle, the runtime's own work in the loop: estimators, ground truth, haptics, logging.
+  r.runtime_us_per_cycle = r.cycles > 0 ? 1e6 * (r.loop_s - backend_wall) / static_cast<double>(r.cycles) : 0;
   return r;
 }
 
@@ -328,11 +365,13 @@ void print_sim_bench(const SimBenchResult& r, bool json, std::ostream& out) {
                   "{\"mode\": \"%s\", \"scene\": \"%s\", \"camera\": %s, \"simulated_s\": %.3f, \"wall_s\": %.4f, "
                   "\"real_time_factor\": %.2f, \"physics_steps\": %lld, \"physics_s\": %.4f, \"physics_us_per_step\": %.2f, "
                   "\"camera_render_s\": %.4f, \"camera_video_s\": %.4f, \"camera_frames\": %d, \"backend_other_s\": %.4f, "
-                  "\"outside_backend_s\": %.4f, \"contact_cycles\": %lld, \"cycles\": %lld, \"trials\": %d, \"motion\": \"%s\", \"outcome\": \"%s\"}\n",
+                  "\"outside_backend_s\": %.4f, \"contact_cycles\": %lld, \"cycles\": %lld, \"trials\": %d, \"motion\": \"%s\", \"outcome\": \"%s\", "
+                  "\"setup_s\": %.4f, \"loop_s\": %.4f, \"shutdown_s\": %.4f, \"steady_real_time_factor\": %.2f, \"backend_s\": %.4f, "
+                  "\"runtime_us_per_cycle\": %.2f}\n",
                   r.mode.c_str(), esc(r.scene).c_str(), r.camera ? "true" : "false", r.seconds, r.wall_s, r.real_time_factor, r.physics_steps,
                   r.physics_s, r.physics_steps > 0 ? 1e6 * r.physics_s / static_cast<double>(r.physics_steps) : 0.0, r.camera_render_s,
                   r.camera_video_s, r.camera_frames, r.backend_other_s, r.outside_backend_s, r.contact_cycles, r.cycles, r.trials, r.motion.c_str(),
-                  esc(r.outcome).c_str());
+                  esc(r.outcome).c_str(), r.setup_s, r.loop_s, r.shutdown_s, r.steady_real_time_factor, r.backend_s, r.runtime_us_per_cycle);
     out << buf;
     return;
   }
@@ -351,8 +390,14 @@ void print_sim_bench(const SimBenchResult& r, bool json, std::ostream& out) {
   }
   if (r.mode == "backend")
     out << "  motion: " << r.motion << " in " << r.trials << " trial(s); cycles with a true contact: " << r.contact_cycles << " of " << r.cycles << "\n";
-  else
-    out << "  " << r.trials << " trial(s) of the config, --fast, with the scene and camera set\n";
+  else {
+    std::snprintf(buf, sizeof buf,
+                  "  runtime: setup %.3f s, loop %.3f s (steady state %.1fx: backend %.3f s, the runtime's own work %.1f us per %lld control cycles), "
+                  "shutdown %.3f s\n  %d trial(s), --fast, %s; cycles with a ground-truth contact: %lld of %lld\n",
+                  r.setup_s, r.loop_s, r.steady_real_time_factor, r.backend_s, r.runtime_us_per_cycle, r.cycles, r.shutdown_s, r.trials,
+                  r.motion.c_str(), r.contact_cycles, r.cycles);
+    out << buf;
+  }
   out << "  outcome: " << r.outcome << "\n";
 }
 

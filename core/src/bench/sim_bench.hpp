@@ -7,7 +7,10 @@
 //               no target. A protective stop ends a trial and the next starts in a fresh world (as an
 //               experiment runs them); only the stepping is timed, not the building of worlds;
 //   runtime  -- a whole trial (run_trial: estimators, ground truth, haptics, logging) in --fast mode
-//               on the given scene.
+//               on the given scene: one trial covering the simulated time, driven (without --config) by
+//               the default config with the looped recording recordings/sweep_loop.csv, which keeps the
+//               hand moving among the obstacles with contacts. Its wall time includes the trial's setup
+//               (config, plug-ins, model, worlds) and shutdown, also reported on their own.
 // Both report real_time_factor = simulated seconds / wall seconds and where the time goes (the
 // backend's own profile: physics steps, camera rendering, video encoding, the rest).
 #pragma once
@@ -43,10 +46,15 @@ struct SimBenchResult {
   double outside_backend_s = 0;  // wall time not spent inside the backend (driver loop / rest of the runtime)
   std::string backend_profile;   // the raw profile line
   std::string outcome;           // runtime mode: the trial's outcome; backend mode: the protective stops
-  long long cycles = 0;          // backend mode: control periods run
-  long long contact_cycles = 0;  // backend mode: periods with at least one true contact
-  std::string motion;            // backend mode: what the scripted motion did
-  int trials = 0;                // backend mode: worlds run (a protective stop ends one, the next starts fresh)
+  long long cycles = 0;          // control periods run
+  long long contact_cycles = 0;  // periods with a contact (backend: a true contact; runtime: the ground truth's gt_arm/gt_hand)
+  std::string motion;            // what drove the arm
+  int trials = 0;                // worlds (backend mode) or trials (runtime mode) run
+  // Runtime mode: where the wall time goes. wall_s = setup_s + loop_s + shutdown_s.
+  double setup_s = 0, loop_s = 0, shutdown_s = 0;
+  double steady_real_time_factor = 0;  // seconds / loop_s: the rate once running
+  double backend_s = 0;                // the backend's read_state time (physics, camera, bookkeeping)
+  double runtime_us_per_cycle = 0;     // (loop_s - backend_s) per control cycle: the runtime's own work
 };
 
 // Throws std::runtime_error (with a message naming what was wrong) on a bad scene, a missing plug-in, ...
