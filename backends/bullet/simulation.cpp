@@ -213,6 +213,9 @@ void Simulation::build_world() {
   w.solver = std::make_unique<btMultiBodyConstraintSolver>();
   w.world = std::make_unique<btMultiBodyDynamicsWorld>(w.dispatcher.get(), w.broadphase.get(), w.solver.get(), w.config.get());
   w.world->setGravity(bt(scene_.gravity_B));
+  // Only moving objects need their bounding boxes refreshed each step; the table and resting obstacles
+  // keep theirs (Bullet refreshes every object by default, a fixed cost per step for nothing).
+  w.world->setForceUpdateAllAabbs(false);
   btContactSolverInfo& info = w.world->getSolverInfo();
   info.m_numIterations = settings_.solver_iterations;
   info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;

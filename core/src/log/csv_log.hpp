@@ -19,7 +19,9 @@ namespace haptel::log {
 class CsvLog {
  public:
   // Opens `path` and writes the header. Throws std::runtime_error if the file cannot be created.
-  CsvLog(const std::string& path, double flush_period_s, std::size_t ring_rows = 8192);
+  // The writer drains the ring every 2 ms, so 2048 rows (2.6 MB) are seconds of headroom even for a
+  // --fast loop; a bigger ring only costs start-up time (its pages are touched when it is zeroed).
+  CsvLog(const std::string& path, double flush_period_s, std::size_t ring_rows = 2048);
   ~CsvLog();  // drains, flushes and closes
   CsvLog(const CsvLog&) = delete;
   CsvLog& operator=(const CsvLog&) = delete;
