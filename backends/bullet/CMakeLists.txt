@@ -11,7 +11,8 @@ add_library(haptel_bullet_sim STATIC
   simulation.cpp
   servo_constraint.cpp
   backend_config.cpp
-  camera_module.cpp)
+  camera_module.cpp
+  async_camera.cpp)
 target_include_directories(haptel_bullet_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(haptel_bullet_sim
   PUBLIC haptel::sdk PkgConfig::BULLET Eigen3::Eigen

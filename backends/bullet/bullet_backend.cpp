@@ -28,7 +28,7 @@
 #include "scene.hpp"
 #include "simulation.hpp"
 #include "soft_hand.hpp"
-#include "camera_module.hpp"  // the wrist camera, loaded on demand
+#include "async_camera.hpp"  // the wrist camera: its own thread, its module loaded on demand
 
 namespace haptel::bullet {
 namespace {
@@ -103,8 +103,8 @@ class BulletBackend final : public sdk::Backend {
   haptel_status deactivate() override {
     if (active_) servo_->command(ArmServo::Mode::Hold, {});
     active_ = false;
-    log_profile();
     finish_outputs();  // the trial is over: close the video, write the last frame
+    log_profile();     // after the camera's thread has finished: its figures are final
     return HAPTEL_OK;
   }
 
@@ -292,8 +292,9 @@ class BulletBackend final : public sdk::Backend {
         cs.video_path = (fs::path(out) / cfg_.camera_video).string();
         cs.png_path = (fs::path(out) / "camera.png").string();
       }
-      camera_ = std::make_unique<LoadedCamera>(cs);
       drawables_.reserve(128);
+      sim_->drawables(drawables_);
+      camera_ = std::make_unique<AsyncCamera>(cs, 2 * drawables_.size() + 16);
       frame_every_ = std::max<int64_t>(1, std::llround(1e9 / cfg_.camera_rate_hz));
     }
     host_.info("world built: " + std::to_string(sim_->spec().bodies.size()) + " robot bodies, " +
@@ -392,7 +393,7 @@ class BulletBackend final : public sdk::Backend {
     next_frame_ns_ += frame_every_;
     drawables_.clear();
     sim_->drawables(drawables_);
-    camera_->render(drawables_, sim_->T_B_L(camera_body_) * T_L_cam_);
+    camera_->submit(drawables_, sim_->T_B_L(camera_body_) * T_L_cam_);
   }
 
   void finish_outputs() noexcept {
@@ -406,12 +407,15 @@ class BulletBackend final : public sdk::Backend {
     if (periods_ == 0) return;
     char line[400];
     const double per_step_us = steps_ > 0 ? 1e6 * wall_physics_s_ / static_cast<double>(steps_) : 0.0;
+    // Render and encode run on the camera's thread; what the simulation thread lost to the camera is
+    // the time it waited for it.
     const double render = camera_ ? camera_->render_seconds() : 0.0, encode = camera_ ? camera_->encode_seconds() : 0.0;
+    const double camera_wait = camera_ ? camera_->wait_seconds() : 0.0;
     std::snprintf(line, sizeof line,
                   "profile: %lld physics steps, %.1f s simulated in %.3f s wall; physics %.3f s (%.1f us/step), camera render %.3f s + "
                   "video %.3f s (%d frames), bookkeeping %.3f s; %d of %zu objects awake; %.1f robot contact points per step",
                   static_cast<long long>(steps_), static_cast<double>(steps_ * dt_ns_) * 1e-9, wall_read_s_, wall_physics_s_, per_step_us,
-                  render, encode, camera_ ? camera_->frames() : 0, wall_read_s_ - wall_physics_s_ - render - encode, sim_->awake_objects(),
+                  render, encode, camera_ ? camera_->frames() : 0, wall_read_s_ - wall_physics_s_ - camera_wait, sim_->awake_objects(),
                   sim_->scene().objects.size(), steps_ > 0 ? static_cast<double>(contact_points_) / static_cast<double>(steps_) : 0.0);
     host_.info(line);
     // Also beside the trial's other outputs, for tools that time whole trials (haptel bench sim --runtime).
@@ -444,7 +448,7 @@ class BulletBackend final : public sdk::Backend {
   std::vector<Aggregate> agg_;
   std::size_t n_agg_ = 0;
   // Camera.
-  std::unique_ptr<LoadedCamera> camera_;
+  std::unique_ptr<AsyncCamera> camera_;
   int camera_body_ = -1;
   Eigen::Isometry3d T_L_cam_ = Eigen::Isometry3d::Identity();
   std::vector<Drawable> drawables_;
