@@ -29,6 +29,11 @@ if(HAPTEL_SANITIZE)
   add_link_options(-fsanitize=${HAPTEL_SANITIZE})
 endif()
 
+# Bind every symbol at load time (as Debian's own libraries are built): hardening, and no lazy PLT
+# lookups later that would take the dynamic loader's lock while a thread is loading a heavy module
+# (the wrist camera's OpenCV), stalling the control loop for its whole load.
+add_link_options(-Wl,-z,now -Wl,-z,relro)
+
 include(GNUInstallDirs)
 include(HaptelDeps)
 include(HaptelWarnings)

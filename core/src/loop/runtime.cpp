@@ -203,6 +203,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   std::unique_ptr<stages::Pipeline> pipeline;
   std::unique_ptr<truth::GroundTruth> ground_truth;  // issue 5; null when truth.enabled is false
   std::unique_ptr<plugin::BackendInstance> backend;
+  std::unique_ptr<log::CsvLog> csv;
   std::unique_ptr<plugin::InputInstance> input;
   std::vector<std::unique_ptr<plugin::HapticInstance>> haptics;
   haptel_backend_info info{};
@@ -240,6 +241,18 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
       haptics.push_back(std::make_unique<plugin::HapticInstance>(*hp.info, &host, hp.params));
       summary.plugins.push_back(plugin_use("haptic", *hp.info, hp.params));
     }
+    // The log (and its writer thread) before the backend is configured: a backend may start loading a
+    // heavy module on a thread of its own (the Bullet camera's OpenCV), and while that load holds the
+    // dynamic loader's lock no thread can be created here.
+    if (!options.out_dir.empty()) {
+      try {
+        csv = std::make_unique<log::CsvLog>((fs::path(options.out_dir) / "log.csv").string(),
+                                            values.number("run.flush_period_s"));
+      } catch (const std::exception& e) {
+        error = e.what();
+        return kExitUsage;
+      }
+    }
     backend->configure(info);
     if (ground_truth) ground_truth->set_forces_known(backend->has_true_contacts());  // issue 5: sim forces
     if (info.n_joints != static_cast<uint32_t>(model::kJoints))
@@ -276,17 +289,6 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   } catch (const std::exception& e) {
     error = e.what();
     return kExitFault;
-  }
-
-  std::unique_ptr<log::CsvLog> csv;
-  if (!options.out_dir.empty()) {
-    try {
-      csv = std::make_unique<log::CsvLog>((fs::path(options.out_dir) / "log.csv").string(),
-                                          values.number("run.flush_period_s"));
-    } catch (const std::exception& e) {
-      error = e.what();
-      return kExitUsage;
-    }
   }
 
   HapticLane lane(std::move(lane_sites), values.string("haptic_map.hold") != "latest");
