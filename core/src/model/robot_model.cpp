@@ -187,6 +187,20 @@ struct RobotModel::Impl {
   mutable KDL::JntSpaceInertiaMatrix M_kdl;
   mutable std::vector<KDL::Frame> frames;
 
+  // Solvers and scratch space for `chain` (after it is complete).
+  void make_solvers() {
+    fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
+    jac = std::make_unique<KDL::ChainJntToJacSolver>(chain);
+    const Eigen::Vector3d& g = spec.gravity_B;
+    dyn = std::make_unique<KDL::ChainDynParam>(chain, KDL::Vector(g.x(), g.y(), g.z()));
+    q_kdl.resize(kJoints);
+    qd_kdl.resize(kJoints);
+    tau_kdl.resize(kJoints);
+    J_kdl.resize(kJoints);
+    M_kdl.resize(kJoints);
+    frames.resize(chain.getNrOfSegments());
+  }
+
   void load_q(const Vector6& q) const {
     for (int i = 0; i < kJoints; ++i) q_kdl(i) = q(i);
   }
@@ -317,16 +331,7 @@ RobotModel::RobotModel(const ModelSpec& spec) : impl_(std::make_unique<Impl>()) 
     fail(path, "flange link '" + spec.flange_link + "' lies beyond sensor link '" + spec.sensor_link + "'");
   }
 
-  m.fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(m.chain);
-  m.jac = std::make_unique<KDL::ChainJntToJacSolver>(m.chain);
-  const Eigen::Vector3d& g = spec.gravity_B;
-  m.dyn = std::make_unique<KDL::ChainDynParam>(m.chain, KDL::Vector(g.x(), g.y(), g.z()));
-  m.q_kdl.resize(kJoints);
-  m.qd_kdl.resize(kJoints);
-  m.tau_kdl.resize(kJoints);
-  m.J_kdl.resize(kJoints);
-  m.M_kdl.resize(kJoints);
-  m.frames.resize(m.chain.getNrOfSegments());
+  m.make_solvers();
 
   // T_S_E from the fixed segments between sensor and tip (q does not matter there).
   KDL::Frame T_S_E = KDL::Frame::Identity();
@@ -340,6 +345,35 @@ RobotModel::RobotModel(const ModelSpec& spec) : impl_(std::make_unique<Impl>()) 
   m.T_S_E = to_eigen(T_S_E);
 }
 
+RobotModel::RobotModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+RobotModel RobotModel::with_hand_mass(double mass_kg) const {
+  const Impl& m = *impl_;
+  if (!(mass_kg >= 0.0) || (mass_kg > 0.0 && !(m.hand_mass > 0.0)))
+    throw ModelError("with_hand_mass: expected a mass >= 0 kg (and a hand with mass to scale), got " + std::to_string(mass_kg));
+  auto copy = std::make_unique<Impl>();
+  copy->spec = m.spec;
+  copy->spec.hand_mass_kg = mass_kg;
+  copy->spec.hand_cog_E = m.hand_cog_E;
+  copy->limits = m.limits;
+  copy->links = m.links;
+  copy->seg_flange = m.seg_flange;
+  copy->seg_sensor = m.seg_sensor;
+  copy->seg_tip = m.seg_tip;
+  copy->hand_mass = mass_kg;
+  copy->hand_cog_E = m.hand_cog_E;
+  copy->T_S_E = m.T_S_E;
+  const unsigned n = m.chain.getNrOfSegments();
+  for (unsigned i = 0; i < n; ++i) {
+    KDL::Segment seg = m.chain.getSegment(i);
+    // The tip segment is the hand: same CoG, inertia scaled with the mass (as the constructor does).
+    if (i + 1 == n) seg.setInertia((m.hand_mass > 0.0 ? mass_kg / m.hand_mass : 0.0) * seg.getInertia());
+    copy->chain.addSegment(seg);
+  }
+  copy->make_solvers();
+  return RobotModel(std::move(copy));
+}
+
 RobotModel::~RobotModel() = default;
 RobotModel::RobotModel(RobotModel&&) noexcept = default;
 RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
@@ -347,6 +381,12 @@ RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
 const ModelSpec& RobotModel::spec() const { return impl_->spec; }
 const std::vector<JointLimits>& RobotModel::joint_limits() const { return impl_->limits; }
 const std::vector<LinkInfo>& RobotModel::links() const { return impl_->links; }
+
+Eigen::Vector3d RobotModel::link_cog(std::size_t link) const {
+  if (link == 0 || link >= impl_->links.size()) return Eigen::Vector3d::Zero();  // the base is no segment
+  const KDL::Vector c = impl_->chain.getSegment(static_cast<unsigned>(link - 1)).getInertia().getCOG();
+  return Eigen::Vector3d(c.x(), c.y(), c.z());
+}
 
 std::vector<std::string> RobotModel::link_names() const {
   std::vector<std::string> names;

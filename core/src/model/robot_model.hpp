@@ -74,6 +74,8 @@ class RobotModel {
   // including the fixed ones (tool0, ft_sensor, hand). Same order as links() and link_poses().
   std::vector<std::string> link_names() const;
   const std::vector<LinkInfo>& links() const;
+  // Centre of mass of links()[link] in that link's frame (URDF inertial; the origin if it has no mass).
+  Eigen::Vector3d link_cog(std::size_t link) const;
   // T_B_<link> for every link in link_names() order (out[0] is the identity: the base). `out` is resized
   // to links().size(), which allocates only when it is too small; pass the same vector every cycle.
   void link_poses(const Vector6& q, std::vector<Eigen::Isometry3d>& out) const;
@@ -99,9 +101,13 @@ class RobotModel {
   // The KDL chain base -> tip the queries use (for KDL solvers outside the model, e.g. the paper's LMA
   // IK as the benchmark baseline).
   const KDL::Chain& kdl_chain() const;
+  // A copy whose hand weighs mass_kg (same CoG, rotational inertia scaled), without reading the URDF
+  // again; 0 gives the arm up to the sensor (the momentum observer's model). Throws ModelError.
+  RobotModel with_hand_mass(double mass_kg) const;
 
  private:
   struct Impl;
+  explicit RobotModel(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -664,3 +664,48 @@ TEST(RobotModelErrors, UnsupportedJointTypeNamesTheJoint) {
   const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(text.find("\"j4\"")), '\n');
   EXPECT_NE(msg.find("line " + std::to_string(line) + " "), std::string::npos) << msg;
 }
+
+TEST(RobotModelWithHandMass, TheArmWithoutTheHandLacksExactlyTheHandsGravityAndInertia) {
+  auto spec = ur5_spec();
+  spec.hand_mass_kg = 0.5;
+  spec.hand_cog_E = Eigen::Vector3d(0.01, -0.02, 0.06);
+  const RobotModel full(spec);
+  const RobotModel arm = full.with_hand_mass(0.0);
+  const RobotModel same = full.with_hand_mass(0.5);
+  EXPECT_EQ(arm.hand_mass_kg(), 0.0);
+  for (const Vector6& q : random_configurations(10, 21)) {
+    // The hand's weight at its CoG, mapped by the CoG's linear Jacobian: V = −m g_Bᵀ p_cog, so
+    // g_full − g_arm = ∂V/∂q = −m J_cogᵀ g_B, with J_cog = J_E shifted from E's origin to the CoG.
+    const Eigen::Isometry3d T_B_E = full.pose(Frame::Tip, q);
+    const Matrix6 J_E = full.jacobian(Frame::Tip, q);
+    const Eigen::Vector3d r = T_B_E.linear() * spec.hand_cog_E;
+    Eigen::Matrix<double, 3, 6> J_cog = J_E.topRows<3>();
+    for (int i = 0; i < 6; ++i) J_cog.col(i) += Eigen::Vector3d(J_E.block<3, 1>(3, i)).cross(r);
+    const Vector6 expected = -0.5 * J_cog.transpose() * Eigen::Vector3d(0, 0, -kG);
+    EXPECT_LT((full.gravity(q) - arm.gravity(q) - expected).norm(), 1e-9) << q.transpose();
+    // The inertia the hand adds is positive semi-definite and at least its point mass's m J_cogᵀ J_cog.
+    const Matrix6 dM = full.mass(q) - arm.mass(q) - 0.5 * J_cog.transpose() * J_cog;
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6>(0.5 * (dM + dM.transpose())).eigenvalues().minCoeff(), -1e-9);
+    // Same mass: the same model, without reading the URDF again.
+    EXPECT_LT((same.gravity(q) - full.gravity(q)).norm(), 1e-12);
+    EXPECT_LT((same.mass(q) - full.mass(q)).norm(), 1e-12);
+    // Kinematics unchanged.
+    EXPECT_TRUE(arm.pose(Frame::Tip, q).isApprox(T_B_E, 1e-12));
+  }
+  EXPECT_THROW(full.with_hand_mass(-1.0), ModelError);
+}
+
+TEST(RobotModelLinkCog, IsTheUrdfInertialOrigin) {
+  const RobotModel model(ur5_spec());
+  // assets/urdf/ur5.urdf: upper_arm_link's inertial origin (UR's CoM of link 2, in the ROS link frame).
+  const auto names = model.link_names();
+  const auto at = std::find(names.begin(), names.end(), "upper_arm_link") - names.begin();
+  std::ifstream in(HAPTEL_UR5_URDF);
+  std::stringstream text;
+  text << in.rdbuf();
+  urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(text.str());
+  ASSERT_TRUE(urdf);
+  const auto& o = urdf->getLink("upper_arm_link")->inertial->origin.position;
+  EXPECT_LT((model.link_cog(static_cast<std::size_t>(at)) - Eigen::Vector3d(o.x, o.y, o.z)).norm(), 1e-12);
+  EXPECT_EQ(model.link_cog(0).norm(), 0.0);  // the base is no chain segment
+}
