@@ -22,6 +22,10 @@ Vector6 friction_torque(const Vector6& qd, const Vector6& L, double slope) {
   return F;
 }
 
+Vector6 friction_torque(const Vector6& qd, const StaticEstimatorConfig& config) {
+  return friction_torque(qd, config.friction_L, config.friction_slope) + config.friction_viscous.cwiseProduct(qd);
+}
+
 Vector6 transform_wrench(const Isometry3d& T_C_A, const Vector6& w_A) {
   const Matrix3d R = T_C_A.linear();
   const Vector3d f_C = R * w_A.head<3>();
@@ -50,6 +54,25 @@ Vector6 arm_wrench(const Matrix6& J_B_E, const Matrix3d& R_B_E, const Vector6& t
   return rotate_wrench(R_B_E.transpose(), w_k_B);
 }
 
+Vector6 link_contact_wrench(const Matrix6& J_B_E, const Isometry3d& T_B_E, const Vector3d& c_B, int joint,
+                            const Vector6& tau_k, double damping) {
+  // Column i of c's linear Jacobian: z_i × (c − o_i) = z_i × (p_E − o_i) + z_i × (c − p_E).
+  const Vector3d r = c_B - T_B_E.translation();
+  Matrix3d A = Matrix3d::Zero();
+  Vector3d b = Vector3d::Zero();
+  for (int i = 0; i < joint; ++i) {
+    const Vector3d z = J_B_E.block<3, 1>(3, i);
+    const Vector3d col = J_B_E.block<3, 1>(0, i) + z.cross(r);
+    A += col * col.transpose();
+    b += col * tau_k[i];
+  }
+  A.diagonal().array() += damping;
+  const Vector3d f_B = A.ldlt().solve(b);
+  Vector6 w_E;
+  w_E << T_B_E.linear().transpose() * f_B, Vector3d::Zero();
+  return w_E;
+}
+
 void StaticEstimator::capture_bias(const Vector6& w_S, const Matrix3d& R_B_S) {
   bias_S_ = w_S - hand_gravity_wrench(R_B_S, config_.hand_mass, config_.r_H_S, config_.g_B);
 }
@@ -64,14 +87,26 @@ void StaticEstimator::estimate_hand(const EstimatorInput& in, ContactEstimate& o
 }
 
 void StaticEstimator::finish_arm(const EstimatorInput& in, ContactEstimate& out) const {
-  out.w_k_E = arm_wrench(in.J_B_E, in.T_B_E.linear(), out.tau_k, config_.arm_wrench_map, config_.pinv_damping);
   out.isolation = most_distal_joint(out.tau_k, config_.isolation_threshold);
+  if (config_.arm_wrench_map != ArmWrenchMap::ContactLink) {
+    out.w_k_E = arm_wrench(in.J_B_E, in.T_B_E.linear(), out.tau_k, config_.arm_wrench_map, config_.pinv_damping);
+    return;
+  }
+  // Below every isolation threshold no joint carries a contact torque beyond the model's error: no arm
+  // contact to render.
+  const int joint = out.isolation;
+  if (joint == 0) {
+    out.w_k_E.setZero();
+    return;
+  }
+  out.w_k_E = link_contact_wrench(in.J_B_E, in.T_B_E, in.c_link_B[static_cast<std::size_t>(joint - 1)], joint, out.tau_k,
+                                  config_.link_force_damping);
 }
 
 void StaticEstimator::estimate(const EstimatorInput& in, ContactEstimate& out) const {
   estimate_hand(in, out);
   // Eq. 10, contact torques on the robot (see the sign convention in the header).
-  out.tau_k = in.g + friction_torque(in.qd, config_.friction_L, config_.friction_slope) - out.tau - out.tau_e;
+  out.tau_k = in.g + friction_torque(in.qd, config_) - out.tau - out.tau_e;
   finish_arm(in, out);
 }
 

@@ -22,26 +22,41 @@
 //                   so it stays bounded near singularities;
 //  - paper_literal: w_k = diag(R_B_Eᵀ, R_B_Eᵀ) · J_E · τ_k, as printed (not dimensionally a wrench; kept
 //                   so the two can be compared).
+//  - contact_link (ours, beyond the paper): the force on the link the contact is isolated to, not its
+//                   end-effector equivalent. A push near the shoulder barely loads the end effector, so
+//                   its end-effector-equivalent force is small and points anywhere; what the operator
+//                   should feel is the push itself. With j the most distal joint with significant τ_k
+//                   (isolation) and c_j a point on link j (its centre of mass, from the URDF), f is the
+//                   force at c_j whose torques on joints 1..j are τ_k,1..j (damped least squares):
+//                       f = (J_c J_cᵀ + μ I)⁻¹ J_c τ_k,1..j,   J_c = linear Jacobian of c_j, columns 1..j,
+//                   and w_k = [R_B_Eᵀ f; 0] (Eq. 14 reads the force, in E); w_k = 0 while no joint is
+//                   above its isolation threshold (nothing beyond the model's error to render).
 // Bias: captured with the hand unloaded (at start-up and on demand): bias = w_S − w_g at that pose, so
 // sensor offsets and the hand model's error at that pose vanish.
 #pragma once
+
+#include <array>
 
 #include "stages/isolation.hpp"
 #include "stages/stage_types.hpp"
 
 namespace haptel::stages {
 
-enum class ArmWrenchMap { Consistent, PaperLiteral };
+enum class ArmWrenchMap { Consistent, PaperLiteral, ContactLink };
 
 struct StaticEstimatorConfig {
   Vector6 k_tau = (Vector6() << 13.2, 13.2, 13.2, 9.3, 9.3, 9.3).finished();      // N·m/A (Eq. 3)
   Vector6 friction_L = (Vector6() << 7.8, 11.0, 8.0, 2.0, 2.0, 2.0).finished();   // N·m (Eq. 12)
   double friction_slope = 50.0;                                                    // s/rad (Eq. 12)
+  // Viscous friction b_i q̇_i added to Eq. 12 (ours; the paper's fit has none, so the default is zero):
+  // the UR's gearboxes show it at speed, and `haptel calibrate` identifies it with K_τ and L.
+  Vector6 friction_viscous = Vector6::Zero();                                      // N·m·s/rad
   double hand_mass = 0.5;                                                          // kg (Eq. 7)
   Vector3d r_H_S = Vector3d(0.0, 0.0, 0.06);  // m, sensor origin -> hand CoG, in S (Eq. 8)
   Vector3d g_B = Vector3d(0.0, 0.0, -9.81);   // m/s², gravity in B
   ArmWrenchMap arm_wrench_map = ArmWrenchMap::Consistent;
   double pinv_damping = 1e-4;                 // μ of the damped pseudo-inverse (Eq. 13, consistent)
+  double link_force_damping = 2.5e-3;         // m², μ of contact_link: levers under ~5 cm are not trusted
   Vector6 isolation_threshold = (Vector6() << 2.0, 2.0, 2.0, 0.5, 0.5, 0.5).finished();  // N·m
 };
 
@@ -56,6 +71,8 @@ struct EstimatorInput {
   Matrix6 J_B_E = Matrix6::Zero();      // geometric Jacobian of E's origin, in B, linear rows first
   Matrix6 J_B_S = Matrix6::Zero();      // same for S's origin
   Vector6 g = Vector6::Zero();          // g(q), N·m: torques that hold the arm still
+  // Per joint i, a point on the link joint i moves (its centre of mass), in B (contact_link map).
+  std::array<Vector3d, 6> c_link_B{};
 };
 
 struct ContactEstimate {
@@ -74,11 +91,16 @@ Vector6 torques_from_currents(const Vector6& current_A, const Vector6& k_tau);
 Vector6 hand_gravity_wrench(const Matrix3d& R_B_S, double hand_mass, const Vector3d& r_H_S, const Vector3d& g_B);
 // Eq. 12.
 Vector6 friction_torque(const Vector6& qd, const Vector6& L, double slope);
+// Eq. 12 plus the viscous term: F_i = Eq. 12 + b_i q̇_i (the joint friction model every estimator uses).
+Vector6 friction_torque(const Vector6& qd, const StaticEstimatorConfig& config);
 // A wrench in frame A about A's origin, re-expressed in frame C about C's origin, given T_C_A.
 Vector6 transform_wrench(const Isometry3d& T_C_A, const Vector6& w_A);
 // Rotate both halves of a wrench (same reference point): [R f; R m].
 Vector6 rotate_wrench(const Matrix3d& R, const Vector6& w);
-// Eq. 13 in the chosen form.
+// The contact_link map: force at c_B on link `joint` (1..6) from τ_k, as [R_B_Eᵀ f; 0].
+Vector6 link_contact_wrench(const Matrix6& J_B_E, const Isometry3d& T_B_E, const Vector3d& c_B, int joint,
+                            const Vector6& tau_k, double damping);
+// Eq. 13 in the chosen form (Consistent or PaperLiteral).
 Vector6 arm_wrench(const Matrix6& J_B_E, const Matrix3d& R_B_E, const Vector6& tau_k, ArmWrenchMap map,
                    double damping);
 

@@ -76,10 +76,12 @@ PipelineConfig read_pipeline_config(const config::Values& v) {
   c.estimation.k_tau = positive_list<6>(v, "estimation.k_tau");
   c.estimation.friction_L = positive_list<6>(v, "estimation.friction_L", true);
   c.estimation.friction_slope = positive(v, "estimation.friction_slope");
+  c.estimation.friction_viscous = positive_list<6>(v, "estimation.friction_viscous", true);
   const std::string& map = v.string("estimation.arm_wrench_map");
   if (map == "consistent") c.estimation.arm_wrench_map = ArmWrenchMap::Consistent;
   else if (map == "paper_literal") c.estimation.arm_wrench_map = ArmWrenchMap::PaperLiteral;
-  else throw ConfigError("estimation.arm_wrench_map: expected consistent or paper_literal, got '" + map + "'");
+  else if (map == "contact_link") c.estimation.arm_wrench_map = ArmWrenchMap::ContactLink;
+  else throw ConfigError("estimation.arm_wrench_map: expected consistent, paper_literal or contact_link, got '" + map + "'");
   c.estimation.pinv_damping = positive(v, "estimation.arm_wrench_damping", true);
   c.estimation.isolation_threshold = positive_list<6>(v, "estimation.isolation_threshold");
   c.observer.gain = positive(v, "estimation.observer_gain");

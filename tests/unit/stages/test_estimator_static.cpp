@@ -121,6 +121,22 @@ TEST(EstimatorStatic, Eq12SigmoidFriction) {
   EXPECT_LT((friction_torque(Vector6::Constant(2.0), L, 50) - L).norm(), 1e-12);     // saturates at L
 }
 
+TEST(EstimatorStatic, ViscousFrictionAddsBTimesVelocityToEq12) {
+  // F_i = L_i tanh(25 v) + b_i v. At v = 0.4 rad/s, tanh(10) = 0.99999999587769... ~ 1 - 4.1e-9.
+  StaticEstimatorConfig cfg;
+  cfg.friction_viscous = v6(0.8, 0.8, 0.6, 0.15, 0.15, 0.15);
+  const Vector6 qd = v6(0.4, -0.4, 0.4, -0.4, 0.4, -0.4);
+  const Vector6 F = friction_torque(qd, cfg);
+  const double tanh10 = 0.99999999587769273;
+  for (int i = 0; i < 6; ++i) {
+    const double sign = qd[i] > 0 ? 1.0 : -1.0;
+    EXPECT_NEAR(F[i], sign * (cfg.friction_L[i] * tanh10 + cfg.friction_viscous[i] * 0.4), 1e-12) << i;
+  }
+  // The default (zero b) is exactly the paper's Eq. 12.
+  const StaticEstimatorConfig paper;
+  EXPECT_LT((friction_torque(qd, paper) - friction_torque(qd, paper.friction_L, 50)).norm(), 1e-15);
+}
+
 TEST(EstimatorStatic, Eq10And11SplitTheMotorTorqueIntoHandAndArmShares) {
   // Hand-worked, with J_S = I and R_B_S = I: τ_e = w_w; motor torque τ = g + F − τ_e − τ_k.
   StaticEstimatorConfig cfg;
@@ -195,4 +211,50 @@ TEST(EstimatorStatic, Eq13DampedPseudoInverseStaysBoundedAtASingularity) {
   const Vector6 tau = v6(0, 0, 0, 0, 0, 1);
   const Vector6 w = arm_wrench(J, Matrix3d::Identity(), tau, ArmWrenchMap::Consistent, 1e-4);
   EXPECT_LT(w.norm(), 1.0 / (2 * std::sqrt(1e-4)));  // bounded by 1/(2 sqrt(mu)), not 1e9
+}
+
+TEST(EstimatorContactLink, RecoversAForceAtTheLinksCentreOfMassFromItsJointTorques) {
+  // Second method: the torques a force f at point c of link 3 (the forearm) causes, τ_i = ∂c/∂q_iᵀ f,
+  // with ∂c/∂q_i by finite differences of the forward kinematics; the map must give f back (in E).
+  const haptel::model::RobotModel model(ur5_spec());
+  const Vector6 q = ur5_working_posture();
+  const std::size_t forearm = 3;  // links(): base, shoulder, upper arm, forearm, ...
+  ASSERT_EQ(model.links()[forearm].joint_index, 2);
+  const Vector3d cog = model.link_cog(forearm);
+  auto point = [&](const Vector6& qq) {
+    std::vector<Isometry3d> poses;
+    model.link_poses(qq, poses);
+    return Vector3d(poses[forearm] * cog);
+  };
+  const Vector3d f_B(12.0, -7.0, 20.0);
+  Vector6 tau = Vector6::Zero();
+  const double h = 1e-7;
+  for (int i = 0; i < 6; ++i) {
+    Vector6 dq = Vector6::Zero();
+    dq[i] = h;
+    tau[i] = ((point(q + dq) - point(q - dq)) / (2 * h)).dot(f_B);
+  }
+  EXPECT_LT(tau.tail<3>().norm(), 1e-6);  // a forearm force does not load the wrist
+  const Isometry3d T_B_E = model.pose(haptel::model::Frame::Tip, q);
+  const Matrix6 J = model.jacobian(haptel::model::Frame::Tip, q);
+  const Vector6 w = haptel::stages::link_contact_wrench(J, T_B_E, point(q), 3, tau, 1e-12);
+  EXPECT_LT((w.head<3>() - T_B_E.linear().transpose() * f_B).norm(), 1e-5) << w.transpose();
+  EXPECT_EQ(w.tail<3>().norm(), 0.0);
+  // The default damping (levers under ~5 cm not trusted) costs a few per cent here, not the direction.
+  const Vector6 wd = haptel::stages::link_contact_wrench(J, T_B_E, point(q), 3, tau, StaticEstimatorConfig{}.link_force_damping);
+  EXPECT_NEAR(wd.head<3>().norm(), f_B.norm(), 0.1 * f_B.norm());
+  EXPECT_GT(wd.head<3>().normalized().dot(T_B_E.linear().transpose() * f_B.normalized()), 0.98);
+}
+
+TEST(EstimatorContactLink, StaysSilentWhileNoJointIsAboveItsIsolationThreshold) {
+  StaticEstimatorConfig cfg;
+  cfg.arm_wrench_map = ArmWrenchMap::ContactLink;
+  const StaticEstimator dut(cfg);
+  EstimatorInput in;
+  in.J_B_E = Matrix6::Identity();
+  ContactEstimate out;
+  out.tau_k = v6(1.9, -1.9, 1.0, 0.4, 0.4, 0.4);  // all below (2, 2, 2, 0.5, 0.5, 0.5)
+  dut.finish_arm(in, out);
+  EXPECT_EQ(out.isolation, 0);
+  EXPECT_EQ(out.w_k_E.norm(), 0.0);
 }
