@@ -34,6 +34,7 @@ void MomentumObserver::reset(const Vector6& p0) {
   p0_ = p0;
   integral_.setZero();
   r_.setZero();
+  band_.setZero();
   a_prev_.setZero();
   lagged_.setZero();
   lag_prev_.setZero();
@@ -64,6 +65,8 @@ const Vector6& MomentumObserver::update(const Vector6& p, const Vector6& tau, co
   // r = K (p − p0 − (I + a_step dt + r dt))  =>  r (1 + K dt) = K (p − p0 − I − a_step dt).
   r_ = (k / (1.0 + k * dt)) * (p - p0_ - integral_ - a_step * dt);
   integral_ += (a_step + r_) * dt;
+  const double alpha = k * dt / (1.0 + k * dt);
+  band_ = (1.0 - alpha) * band_ + (have_prev_ ? Vector6(0.5 * alpha * (a - a_prev_).cwiseAbs()) : Vector6::Zero());
   a_prev_ = a;
   have_prev_ = true;
   return r_;

@@ -5,8 +5,11 @@
 // ṗ = τ + Cᵀ q̇ − g − F + τ_ext (because Ṁ = C + Cᵀ). The residual
 //     r(t) = K_O ( p(t) − ∫₀ᵗ (τ + Cᵀq̇ − g − F + r) ds − p(0) )
 // then follows ṙ = K_O (τ_ext − r): a first-order filter of the external joint torque with time constant
-// 1/K_O, using only q, q̇ and τ — no acceleration. τ_ext = τ_e + τ_k (same sign convention as the static
-// estimator, on the robot), so the arm's share is τ_k = r − τ_e, subtracted the same way.
+// 1/K_O, using only q, q̇ and τ — no acceleration. The pipeline runs it on the arm up to the wrist
+// sensor (the hand's mass left out of M, C and g) and takes the hand's whole load from the sensor:
+// τ_ext = J_Sᵀ (w_S − bias) + τ_k (same sign convention as the static estimator, on the robot), so the
+// arm's share is τ_k = r − lag(J_Sᵀ (w_S − bias)). The hand's inertia is then counted once, measured;
+// with the hand in the model too, every hand acceleration (a sudden stop) would leak onto the arm.
 //
 // Discretisation: the model terms τ + Cᵀq̇ − g − F by the trapezoidal rule, the residual's own feedback
 // by backward Euler (the current r), solved for r in closed form: the discrete pole 1/(1 + K_O dt) is
@@ -47,6 +50,11 @@ class MomentumObserver {
   const Vector6& update(const Vector6& p, const Vector6& tau, const Vector6& Ct_qd, const Vector6& g,
                         const Vector6& F, double dt);
   const Vector6& residual() const { return r_; }
+  // Bound of r's error from sampling: τ is known only at the samples, so when it changes by Δ within a
+  // period (a sudden stop's braking torque) the trapezoidal integral can be off by up to |Δ| dt / 2,
+  // which puts up to α |Δ| / 2 into r (α = K dt / (1 + K dt)), decaying with r's own pole. Per joint,
+  // N·m; the pipeline treats |τ_k| below it as unknown, not as contact.
+  const Vector6& sampling_uncertainty() const { return band_; }
   // x passed through the residual's own first-order lag (the same discrete pole): r answers a step of
   // the external torque over ~1/K_O, while τ_e from the wrist sensor steps at once, so subtracting the
   // raw τ_e from r would turn every hand contact's onset into a transient on the arm (τ_k = r − τ_e).
@@ -59,6 +67,7 @@ class MomentumObserver {
   Vector6 integral_ = Vector6::Zero();
   Vector6 r_ = Vector6::Zero();
   Vector6 a_prev_ = Vector6::Zero();  // τ + Cᵀq̇ − g − F of the previous sample
+  Vector6 band_ = Vector6::Zero();    // sampling_uncertainty()
   Vector6 lagged_ = Vector6::Zero();  // lag()'s state
   Vector6 lag_prev_ = Vector6::Zero();
   bool have_lag_prev_ = false;

@@ -4,7 +4,9 @@
 #include "stages/pipeline.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -76,6 +78,21 @@ struct Pipeline::Impl {
                                 "from stages::model_spec_from_config()");
     cfg.estimation.r_H_S = model.hand_cog_S();  // Eq. 8's r_H: sensor origin -> hand CoG, in S
     estimator = StaticEstimator(cfg.estimation);
+    // The observer's model ends at the sensor: what lies beyond it (the hand's weight, its inertia, the
+    // soft wrist's swing, hand contacts) is measured by the sensor as one load on the arm. With the hand
+    // in the model as well, its inertial force would be counted twice (once in M q̈, once in w_S) and every
+    // acceleration of the hand would show on the arm channel.
+    if (cfg.estimator == EstimatorKind::MomentumObserver) arm_model.emplace(model.with_hand_mass(0.0));
+    // The contact_link map's point per joint: the centre of mass of the link that joint moves.
+    const auto& links = model.links();
+    for (int i = 0; i < kJoints; ++i)
+      for (std::size_t l = 0; l < links.size(); ++l)
+        if (links[l].joint_index == i) {
+          link_of_joint[static_cast<std::size_t>(i)] = l;
+          cog_of_joint[static_cast<std::size_t>(i)] = model.link_cog(l);
+          break;
+        }
+    model.link_poses(Vector6::Zero(), link_poses);  // sizes the scratch vector once
     // Joint limits: the URDF's position and velocity limits, and the configured speed limit if lower.
     const auto& jl = model.joint_limits();
     if (static_cast<int>(jl.size()) != kJoints)
@@ -100,6 +117,11 @@ struct Pipeline::Impl {
     in.J_B_S = in.J_B_E;
     in.J_B_S.topRows<3>() -= skew(r_ES) * in.J_B_E.bottomRows<3>();
     in.g = model.gravity(q);
+    if (cfg.estimation.arm_wrench_map == ArmWrenchMap::ContactLink) {
+      model.link_poses(q, link_poses);
+      for (std::size_t i = 0; i < static_cast<std::size_t>(kJoints); ++i)
+        in.c_link_B[i] = link_poses[link_of_joint[i]] * cog_of_joint[i];
+    }
   }
 
   void start(const haptel_robot_state& s) {
@@ -111,7 +133,7 @@ struct Pipeline::Impl {
       estimator.capture_bias(w_S, T_B_S.linear());
     }
     if (cfg.estimator == EstimatorKind::MomentumObserver && q.allFinite() && qd.allFinite())
-      observer.reset(model.mass(q) * qd);
+      observer.reset(arm_model->mass(q) * qd);
     clutch = Clutch{};
     g_r = std::isfinite(s.g_r_measured) ? std::clamp(s.g_r_measured, 0.0, 1.0) : 0.0;
     bias_requested = false;
@@ -119,6 +141,10 @@ struct Pipeline::Impl {
   }
 
   const model::RobotModel& model;
+  std::optional<model::RobotModel> arm_model;  // the momentum observer's: the arm up to the sensor
+  std::array<std::size_t, kJoints> link_of_joint{};
+  std::array<Vector3d, kJoints> cog_of_joint{};
+  mutable std::vector<Isometry3d> link_poses;
   PipelineConfig cfg;
   StaticEstimator estimator;
   MomentumObserver observer;
@@ -200,10 +226,17 @@ void Pipeline::cycle(const haptel_robot_state& s, const haptel_hand_sample& hand
   m.estimator.estimate(in, est);
   Vector6 r = Vector6::Constant(kNaN);
   if (m.cfg.estimator == EstimatorKind::MomentumObserver) {
-    const ObserverDynamics dyn = observer_dynamics(m.model, in.q, in.qd);
-    const Vector6 F = friction_torque(in.qd, m.cfg.estimation.friction_L, m.cfg.estimation.friction_slope);
-    r = m.observer.update(dyn.p, est.tau, dyn.Ct_qd, in.g, F, dt);
-    est.tau_k = r - m.observer.lag(est.tau_e, dt);  // τ_ext = τ_e + τ_k, both seen through the same lag
+    const ObserverDynamics dyn = observer_dynamics(*m.arm_model, in.q, in.qd);
+    const Vector6 F = friction_torque(in.qd, m.cfg.estimation);
+    r = m.observer.update(dyn.p, est.tau, dyn.Ct_qd, m.arm_model->gravity(in.q), F, dt);
+    // τ_ext of the arm = the hand's whole load at S (the sensor's reading less its bias) + τ_k, the former
+    // seen through the residual's lag too.
+    const Vector6 w_hand_load_B = rotate_wrench(in.T_B_S.linear(), in.w_S - m.estimator.bias());
+    est.tau_k = r - m.observer.lag(in.J_B_S.transpose() * w_hand_load_B, dt);
+    // What the residual cannot tell from its sampling error is not a contact.
+    const Vector6& band = m.observer.sampling_uncertainty();
+    for (int i = 0; i < kJoints; ++i)
+      est.tau_k[i] = std::copysign(std::max(0.0, std::abs(est.tau_k[i]) - band[i]), est.tau_k[i]);
     m.estimator.finish_arm(in, est);
   }
 

@@ -58,6 +58,34 @@ TEST(MomentumObserver, LagMatchesTheResidualSoAHandContactNeverReachesTheArm) {
   EXPECT_GT(worst_raw, 5.0);  // the raw subtraction shows most of the 12 N·m step on the arm
 }
 
+TEST(MomentumObserver, SamplingUncertaintyBoundsTheResidualErrorOfATorqueStepBetweenSamples) {
+  // The true motor torque steps by Δ = 40 N·m a fraction s of the way through one period; the samples
+  // show only the jump. r's error (against the exact momentum, at rest otherwise) must stay within the
+  // bound α |Δ| / 2 and the bound must decay by (1 − α) per period, α = K dt / (1 + K dt).
+  const double K = 50.0, dt = 0.008, alpha = K * dt / (1.0 + K * dt);
+  for (double s : {0.1, 0.5, 0.9}) {
+    MomentumObserver dut(MomentumObserverConfig{K});
+    dut.reset(Vector6::Zero());
+    const Vector6 step = v6(0, 40, 0, 0, 0, 0);
+    // The exact momentum change from the step inside period 3: Δ (1 − s) dt, then Δ dt per period.
+    double p = 0.0;
+    for (int k = 1; k <= 12; ++k) {
+      const bool after = k >= 3;
+      if (k == 3) p += 40.0 * (1.0 - s) * dt;
+      if (k > 3) p += 40.0 * dt;
+      const Vector6 tau = after ? step : Vector6::Zero();
+      // The "external torque" seen is the momentum the samples cannot explain: no contact acts, so r
+      // is pure sampling error here.
+      const Vector6& r = dut.update(v6(0, p, 0, 0, 0, 0), tau, Vector6::Zero(), Vector6::Zero(), Vector6::Zero(), dt);
+      const double band = dut.sampling_uncertainty()[1];
+      EXPECT_LE(std::abs(r[1]), band + 1e-9) << "s = " << s << ", k = " << k;
+      if (k >= 3) {
+        EXPECT_NEAR(band, std::pow(1.0 - alpha, k - 3) * 0.5 * alpha * 40.0, 1e-9) << "k = " << k;
+      }
+    }
+  }
+}
+
 TEST(MomentumObserver, StableAtALargeGainTimesPeriod) {
   MomentumObserver dut(MomentumObserverConfig{500.0});  // K dt = 4 at 8 ms: explicit Euler would diverge
   dut.reset(Vector6::Zero());
