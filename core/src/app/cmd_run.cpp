@@ -1,6 +1,8 @@
 // haptel run [CONFIG] [--out DIR] [--duration S] [--realtime|--fast] [--set key.path=value ...]
+//            [--calibration FILE]
 #include <iostream>
 
+#include "calib/calibrate_trial.hpp"
 #include "commands.hpp"
 #include "loop/runtime.hpp"
 
@@ -14,6 +16,7 @@ struct RunArgs {
   bool fast = false;
   bool quiet = false;
   std::vector<std::string> sets;
+  std::string calibration;
 };
 
 void add_run(CLI::App& app) {
@@ -26,6 +29,8 @@ void add_run(CLI::App& app) {
   auto* fast = run->add_flag("--fast", args->fast, "Step a simulated backend as fast as possible (deterministic)");
   rt->excludes(fast);
   run->add_option("--set", args->sets, "Override a config value: key.path=value (repeatable)");
+  run->add_option("--calibration", args->calibration,
+                  "Estimator joint model from `haptel calibrate` (its estimation.* keys; --set still wins)");
   run->add_flag("--quiet,-q", args->quiet, "Print only errors");
   run->callback([args] {
     haptel::loop::RunOptions options;
@@ -34,7 +39,14 @@ void add_run(CLI::App& app) {
     if (args->duration >= 0) options.duration_s = args->duration;
     if (args->realtime) options.mode = "realtime";
     if (args->fast) options.mode = "fast";
-    options.overrides = args->sets;
+    if (!args->calibration.empty()) {
+      try {
+        options.overrides = haptel::calib::calibration_overrides_from_file(args->calibration);
+      } catch (const std::exception& e) {
+        throw haptel::app::Exit(2, std::string("run: --calibration ") + e.what());
+      }
+    }
+    options.overrides.insert(options.overrides.end(), args->sets.begin(), args->sets.end());
     options.progress = args->quiet ? nullptr : &std::cerr;
     haptel::loop::install_signal_handlers();
     haptel::log::TrialSummary summary;

@@ -1,0 +1,151 @@
+#include "calib/calibrate.hpp"
+
+#include <array>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+namespace haptel::calib {
+
+namespace {
+
+std::string joint_list(const Vector6& v) {
+  std::ostringstream s;
+  s << std::setprecision(6);
+  for (int i = 0; i < 6; ++i) s << (i ? "," : "") << v[i];
+  return s.str();
+}
+
+}  // namespace
+
+Clearance planned_clearance(truth::GroundTruth& truth, const Excitation& motion, double step_s) {
+  Clearance c;
+  c.distance_m = std::numeric_limits<double>::infinity();
+  for (double t = 0.0; t <= motion.end_s() + 1e-9; t += step_s) {
+    truth.update(motion.position(t), {});
+    const auto& links = truth.links();
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      if (links[i].nearest_object < 0 || !(links[i].min_distance < c.distance_m)) continue;
+      c.distance_m = links[i].min_distance;
+      c.link = truth.link_names()[i];
+      c.object = truth.world().object_name(links[i].nearest_object);
+      c.t_s = t;
+    }
+  }
+  return c;
+}
+
+CalibrationResult calibrate(plugin::BackendInstance& backend, double period_s, const model::RobotModel& model,
+                            truth::GroundTruth& truth, const CalibrationOptions& options) {
+  struct StopOnExit {
+    plugin::BackendInstance& b;
+    bool armed = true;
+    ~StopOnExit() {
+      if (armed) b.stop();
+    }
+  } stop_guard{backend};
+
+  haptel_robot_state state{};
+  state.struct_size = sizeof state;
+  auto read = [&] {
+    const haptel_status st = backend.read_state(state);
+    if (st != HAPTEL_OK) throw CalibrationError("calibration: read_state [" + std::string(plugin::status_name(st)) + "]: " + backend.last_error());
+    if (state.safety_mode != HAPTEL_SAFETY_NORMAL)
+      throw CalibrationError(std::string("calibration: the robot stopped (safety mode ") + std::to_string(state.safety_mode) +
+                             "): " + state.safety_detail);
+  };
+  read();
+  const Vector6 q_start = Eigen::Map<const Vector6>(state.q);
+  const Excitation motion(options.excitation, q_start);
+
+  CalibrationResult result;
+  const Clearance clearance = planned_clearance(truth, motion, 0.02);
+  result.min_clearance_m = clearance.distance_m;
+  if (clearance.distance_m < options.clearance_m)
+    throw CalibrationError("calibration: the planned motion brings link '" + clearance.link + "' within " +
+                           std::to_string(clearance.distance_m * 100.0) + " cm of '" + clearance.object + "' at t = " +
+                           std::to_string(clearance.t_s) + " s (need " + std::to_string(options.clearance_m * 100.0) +
+                           " cm): change --home/--amplitude or clear the workspace; nothing moved");
+
+  std::vector<CalibrationSample> samples;
+  samples.reserve(static_cast<std::size_t>(motion.end_s() / period_s) + 16);
+  std::array<haptel_true_contact, 16> contacts{};
+  const double t0 = static_cast<double>(state.t_ns) * 1e-9;
+  for (;;) {
+    const double t = static_cast<double>(state.t_ns) * 1e-9 - t0;
+    const Vector6 q = Eigen::Map<const Vector6>(state.q);
+    const double tracking = (motion.position(t) - q).cwiseAbs().maxCoeff();
+    result.max_tracking_error_rad = std::max(result.max_tracking_error_rad, tracking);
+    if (tracking > options.max_tracking_error_rad)
+      throw CalibrationError("calibration: tracking error " + std::to_string(tracking) + " rad at t = " + std::to_string(t) +
+                             " s (limit " + std::to_string(options.max_tracking_error_rad) + " rad): is the arm blocked?");
+    if (backend.has_true_contacts()) {
+      const uint32_t n = backend.true_contacts(contacts.data(), static_cast<uint32_t>(contacts.size()));
+      if (n > 0)
+        throw CalibrationError("calibration: the robot touched '" + std::string(contacts[0].other) + "' with link '" +
+                               contacts[0].link + "' at t = " + std::to_string(t) + " s");
+    }
+    if (motion.swinging(t)) {
+      CalibrationSample s;
+      s.t_s = t;
+      s.q = q;
+      s.qd = Eigen::Map<const Vector6>(state.qd);
+      s.current_A = Eigen::Map<const Vector6>(state.current_A);
+      s.w_S = Eigen::Map<const Vector6>(state.w_S);
+      samples.push_back(s);
+    }
+    if (t > motion.end_s()) break;
+    haptel_robot_command cmd{};
+    cmd.struct_size = sizeof cmd;
+    cmd.mode = HAPTEL_CMD_JOINT_VELOCITY;
+    cmd.t_ns = state.t_ns;
+    const Vector6 qd_cmd = motion.command(t + period_s, q);
+    for (int j = 0; j < 6; ++j) cmd.qd[j] = qd_cmd[j];
+    const haptel_status ws = backend.write_command(cmd);
+    if (ws != HAPTEL_OK) throw CalibrationError("calibration: write_command [" + std::string(plugin::status_name(ws)) + "]: " + backend.last_error());
+    ++result.cycles;
+    read();
+  }
+  stop_guard.armed = false;
+  haptel_robot_command hold{};
+  hold.struct_size = sizeof hold;
+  hold.mode = HAPTEL_CMD_HOLD;
+  hold.t_ns = state.t_ns;
+  if (backend.write_command(hold) != HAPTEL_OK) backend.stop();
+  result.hand = fit_hand_payload(model, samples);
+  result.fit = fit_joint_model(model, result.hand.offset_S, samples, options.fit);
+  return result;
+}
+
+std::vector<std::pair<std::string, std::string>> calibration_values(const JointFit& fit) {
+  return {{"estimation.k_tau", joint_list(fit.k_tau)},
+          {"estimation.friction_L", joint_list(fit.friction_L)},
+          {"estimation.friction_viscous", joint_list(fit.friction_viscous)}};
+}
+
+std::string calibration_yaml(const CalibrationResult& r, const std::string& source) {
+  std::ostringstream s;
+  s << "# haptel calibrate: the estimator's joint model identified on " << source << "\n"
+    << "# " << r.fit.samples << " samples of a " << r.cycles << "-cycle contact-free motion; planned clearance "
+    << std::setprecision(3) << r.min_clearance_m * 100.0 << " cm, max tracking error " << r.max_tracking_error_rad << " rad\n"
+    << "# fit residual RMS per joint (N·m): " << joint_list(r.fit.residual_rms_Nm) << "\n"
+    << "# motor torque RMS per joint (N·m): " << joint_list(r.fit.torque_rms_Nm) << "\n"
+    << "# K_tau relative standard error per joint: " << joint_list(r.fit.k_tau_se) << "\n"
+    << "# hand on the wrist sensor: " << std::setprecision(4) << r.hand.mass_kg << " kg, CoG in S " << r.hand.cog_S.transpose()
+    << " m, sensor offset " << joint_list(r.hand.offset_S) << " (force fit RMS " << r.hand.residual_rms_N << " N)\n";
+  std::string kept;
+  for (int j = 0; j < 6; ++j)
+    if (!r.fit.k_tau_fitted[static_cast<std::size_t>(j)]) kept += (kept.empty() ? "" : ", ") + std::to_string(j + 1);
+  if (!kept.empty())
+    s << "# K_tau of joint(s) " << kept << " kept at the config's value (too little rigid-body torque to identify it;\n"
+      << "# their friction is fitted in that K_tau's torque units)\n";
+  s
+    << "# Use: haptel run CONFIG --calibration THIS_FILE (or copy the keys into the config's estimation block).\n"
+    << "estimation:\n";
+  for (const auto& [key, value] : calibration_values(r.fit))
+    s << "  " << key.substr(key.find('.') + 1) << ": [" << value << "]\n";
+  return s.str();
+}
+
+}  // namespace haptel::calib

@@ -1,0 +1,99 @@
+#include "calib/calibrate_trial.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "config/trial_config.hpp"
+#include "stages/pipeline.hpp"
+#include "stages/stage_config.hpp"
+#include "truth/ground_truth.hpp"
+
+namespace haptel::calib {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+extern "C" void calib_host_log(void*, int32_t level, const char* plugin, const char* message) {
+  if (level < HAPTEL_LOG_WARN) return;
+  std::fprintf(stderr, "[%s] %s: %s\n", level >= HAPTEL_LOG_ERROR ? "error" : "warn", plugin ? plugin : "?",
+               message ? message : "");
+}
+extern "C" int64_t calib_host_now(void*) { return 0; }
+
+}  // namespace
+
+CalibrationResult calibrate_trial_backend(const std::string& config_path, const std::vector<std::string>& overrides,
+                                          const std::string& asset_dir, const CalibrationOptions& options,
+                                          std::string& backend_name) {
+  std::vector<config::SchemaEntry> schema(stages::stage_schema().begin(), stages::stage_schema().end());
+  schema.insert(schema.end(), truth::truth_schema().begin(), truth::truth_schema().end());
+  const config::TrialConfig cfg = config::load_trial_config(config_path, overrides, asset_dir, schema);
+  const model::RobotModel model(stages::model_spec_from_config(cfg.values, cfg.urdf_path));
+  truth::GroundTruth truth(model, cfg.urdf_path, cfg.scene_path, cfg.values);
+
+  haptel_host host{};
+  host.struct_size = sizeof host;
+  host.log = calib_host_log;
+  host.now_ns = calib_host_now;
+  host.urdf_path = cfg.urdf_path.c_str();
+  host.scene_path = cfg.scene_path.c_str();
+  host.out_dir = "";
+  host.seed = static_cast<uint64_t>(cfg.values.integer("run.seed"));
+  host.realtime = 0;  // a real robot keeps its own clock; a simulation may run as fast as it can
+  const std::string config_dir = fs::absolute(cfg.file).parent_path().string();
+  host.config_dir = config_dir.c_str();
+  host.asset_dir = cfg.asset_dir.c_str();
+
+  plugin::Registry registry;
+  const auto resolved = plugin::resolve_plugin(registry, cfg.file, cfg.backend, HAPTEL_KIND_BACKEND);
+  backend_name = resolved.info->name();
+  plugin::BackendInstance backend(*resolved.info, &host, resolved.params);
+  haptel_backend_info info{};
+  backend.configure(info);
+  if (info.n_joints != 6) throw CalibrationError("backend '" + backend_name + "' has " + std::to_string(info.n_joints) + " joints, not 6");
+  backend.activate();
+  CalibrationOptions o = options;
+  o.fit.k_tau_nominal = stages::read_pipeline_config(cfg.values).estimation.k_tau;  // kept where K_τ is not identifiable
+  const CalibrationResult result = calibrate(backend, static_cast<double>(info.period_ns) * 1e-9, model, truth, o);
+  backend.deactivate();
+  return result;
+}
+
+std::vector<std::string> calibration_overrides_from_file(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw CalibrationError(path + ": cannot read the calibration file");
+  } catch (const YAML::Exception& e) {
+    throw CalibrationError(path + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
+  }
+  const std::set<std::string> allowed = {"k_tau", "friction_L", "friction_viscous"};
+  if (!root.IsMap() || root.size() != 1 || !root["estimation"] || !root["estimation"].IsMap())
+    throw CalibrationError(path + ":" + std::to_string(root.Mark().line + 1) +
+                           ": expected one 'estimation:' block (what `haptel calibrate` writes)");
+  std::vector<std::string> out;
+  for (const auto& kv : root["estimation"]) {
+    const std::string key = kv.first.as<std::string>();
+    const std::string where = path + ":" + std::to_string(kv.first.Mark().line + 1) + ": estimation." + key;
+    if (!allowed.contains(key)) throw CalibrationError(where + ": unknown key (expected k_tau, friction_L or friction_viscous)");
+    if (!kv.second.IsSequence() || kv.second.size() != 6) throw CalibrationError(where + ": expected a list of 6 numbers");
+    std::string list;
+    for (const auto& x : kv.second) {
+      try {
+        list += (list.empty() ? "" : ",") + std::to_string(x.as<double>());
+      } catch (const YAML::Exception&) {
+        throw CalibrationError(where + ": expected numbers, got '" + x.as<std::string>() + "'");
+      }
+    }
+    out.push_back("estimation." + key + "=" + list);
+  }
+  return out;
+}
+
+}  // namespace haptel::calib

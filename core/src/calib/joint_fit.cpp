@@ -1,0 +1,148 @@
+#include "calib/joint_fit.hpp"
+
+#include <Eigen/QR>
+#include <array>
+#include <Eigen/SVD>
+#include <cmath>
+
+namespace haptel::calib {
+
+namespace {
+
+// Solves min |A x − y| over the columns in `use` (the others fixed at 0).
+Eigen::Vector3d solve_subset(const Eigen::MatrixX3d& A, const Eigen::VectorXd& y, const std::array<bool, 3>& use) {
+  std::vector<int> cols;
+  for (int c = 0; c < 3; ++c)
+    if (use[static_cast<std::size_t>(c)]) cols.push_back(c);
+  Eigen::MatrixXd As(A.rows(), static_cast<Eigen::Index>(cols.size()));
+  for (std::size_t i = 0; i < cols.size(); ++i) As.col(static_cast<Eigen::Index>(i)) = A.col(cols[i]);
+  const Eigen::VectorXd xs = As.colPivHouseholderQr().solve(y);
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < cols.size(); ++i) x[cols[i]] = xs[static_cast<Eigen::Index>(i)];
+  return x;
+}
+
+}  // namespace
+
+HandPayload fit_hand_payload(const model::RobotModel& model, const std::vector<CalibrationSample>& samples) {
+  const auto n = static_cast<Eigen::Index>(samples.size());
+  if (n < 50) throw CalibrationError("calibration: " + std::to_string(n) + " samples are too few to identify the hand");
+  // Unknowns x = [offset_f (3), offset_m (3), m, m c (3)].
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 * n, 10);
+  Eigen::VectorXd y(6 * n);
+  const Eigen::Vector3d g_B = model.spec().gravity_B;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const CalibrationSample& s = samples[static_cast<std::size_t>(k)];
+    const Eigen::Vector3d g_S = model.pose(model::Frame::Sensor, s.q).linear().transpose() * g_B;
+    Eigen::Matrix3d g_cross;
+    g_cross << 0, -g_S.z(), g_S.y(), g_S.z(), 0, -g_S.x(), -g_S.y(), g_S.x(), 0;
+    A.block<3, 3>(6 * k, 0).setIdentity();
+    A.block<3, 1>(6 * k, 6) = g_S;
+    A.block<3, 3>(6 * k + 3, 3).setIdentity();
+    A.block<3, 3>(6 * k + 3, 7) = -g_cross;  // (m c) × g_S = −g_S × (m c)
+    y.segment<6>(6 * k) = s.w_S;
+  }
+  const Eigen::VectorXd x = A.colPivHouseholderQr().solve(y);
+  HandPayload p;
+  p.offset_S = x.head<6>();
+  p.mass_kg = x[6];
+  if (!(p.mass_kg > 0.0))
+    throw CalibrationError("calibration: the wrist sensor shows no hand weight (fitted mass " + std::to_string(p.mass_kg) +
+                           " kg): is the sensor connected and the wrist turning?");
+  p.cog_S = x.tail<3>() / p.mass_kg;
+  double sq = 0.0;
+  const Eigen::VectorXd r = A * x - y;
+  for (Eigen::Index k = 0; k < n; ++k) sq += r.segment<3>(6 * k).squaredNorm();
+  p.residual_rms_N = std::sqrt(sq / static_cast<double>(3 * n));
+  return p;
+}
+
+JointFit fit_joint_model(const model::RobotModel& model, const Vector6& offset_S, const std::vector<CalibrationSample>& samples,
+                         const JointFitSettings& settings) {
+  const model::RobotModel arm = model.with_hand_mass(0.0);
+  const int h = settings.derivative_half_width;
+  if (h < 1) throw CalibrationError("calibration: derivative_half_width must be at least 1");
+  const int n = static_cast<int>(samples.size()) - 2 * h;
+  if (n < 200) throw CalibrationError("calibration: " + std::to_string(samples.size()) + " samples, need at least " +
+                                      std::to_string(200 + 2 * h) + " (a longer motion)");
+  // Rigid-body torques at every interior sample.
+  Eigen::MatrixXd tau_rigid(n, 6);
+  for (int k = 0; k < n; ++k) {
+    const CalibrationSample& s = samples[static_cast<std::size_t>(k + h)];
+    const CalibrationSample& a = samples[static_cast<std::size_t>(k)];
+    const CalibrationSample& b = samples[static_cast<std::size_t>(k + 2 * h)];
+    const double span = b.t_s - a.t_s;
+    if (!(span > 0.0)) throw CalibrationError("calibration: sample times must increase");
+    const Vector6 qdd = (b.qd - a.qd) / span;
+    const Eigen::Matrix3d R_B_S = model.pose(model::Frame::Sensor, s.q).linear();
+    const Vector6 d = s.w_S - offset_S;
+    Vector6 w_load_B;
+    w_load_B << R_B_S * d.head<3>(), R_B_S * d.tail<3>();
+    const Vector6 tau_hand = model.jacobian(model::Frame::Sensor, s.q).transpose() * w_load_B;
+    tau_rigid.row(k) = (arm.mass(s.q) * qdd + arm.coriolis(s.q, s.qd) + arm.gravity(s.q) - tau_hand).transpose();
+  }
+
+  JointFit fit;
+  fit.samples = n;
+  for (int j = 0; j < 6; ++j) {
+    // I = (τ_rigid + L tanh(k q̇ / 2) + b q̇) / K: the measured current is the dependent variable, so its
+    // noise does not bias the fit (as a regressor it would shrink K_τ by the noise-to-signal ratio²).
+    // Unknowns x = (1/K, L/K, b/K).
+    Eigen::MatrixX3d A(n, 3);
+    Eigen::VectorXd y(n);
+    for (int k = 0; k < n; ++k) {
+      const CalibrationSample& s = samples[static_cast<std::size_t>(k + h)];
+      const double v = s.qd[j];
+      A(k, 0) = tau_rigid(k, j);
+      A(k, 1) = std::tanh(0.5 * settings.friction_slope * v);
+      A(k, 2) = v;
+      y[k] = s.current_A[j];
+    }
+    // Identifiability: the columns, scaled to unit length, must be far from collinear.
+    Eigen::MatrixX3d An = A;
+    for (int c = 0; c < 3; ++c) {
+      const double norm = A.col(c).norm();
+      if (!(norm > 0.0) || !(y.norm() > 0.0))
+        throw CalibrationError("calibration: joint " + std::to_string(j + 1) + " did not move (or read no current)");
+      An.col(c) /= norm;
+    }
+    const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::MatrixX3d>(An).singularValues();
+    if (sv[2] < 1e-3 * sv[0])
+      throw CalibrationError("calibration: joint " + std::to_string(j + 1) +
+                             ": the motion does not separate K_tau, friction and viscous terms (condition " +
+                             std::to_string(sv[0] / sv[2]) + "); swing it further and faster");
+    // Friction cannot be negative: a negative estimate (noise on an almost frictionless joint) is fixed
+    // at zero and the rest refitted.
+    auto fit_with = [&](std::array<bool, 3> use, const Eigen::VectorXd& target) {
+      Eigen::Vector3d x = solve_subset(A, target, use);
+      for (int pass = 0; pass < 2 && (x[1] < 0.0 || x[2] < 0.0); ++pass) {
+        if (x[1] < 0.0) use[1] = false;
+        if (x[2] < 0.0) use[2] = false;
+        x = solve_subset(A, target, use);
+      }
+      return x;
+    };
+    Eigen::Vector3d x = fit_with({true, true, true}, y);
+    // Relative standard error of 1/K_τ (= that of K_τ to first order), from the residual variance.
+    const double sigma2 = (A * x - y).squaredNorm() / std::max(1, n - 3);
+    const Eigen::Matrix3d cov = sigma2 * (A.transpose() * A).inverse();
+    fit.k_tau_se[j] = x[0] > 0.0 ? std::sqrt(std::max(0.0, cov(0, 0))) / x[0] : INFINITY;
+    fit.k_tau_fitted[static_cast<std::size_t>(j)] = x[0] > 0.0 && fit.k_tau_se[j] <= settings.max_k_tau_se;
+    if (!fit.k_tau_fitted[static_cast<std::size_t>(j)]) {
+      const double k = settings.k_tau_nominal[j];
+      if (!(k > 0.0)) throw CalibrationError("calibration: joint " + std::to_string(j + 1) + ": nominal K_tau must be positive");
+      const Eigen::VectorXd target = y - A.col(0) / k;
+      x = fit_with({false, true, true}, target);
+      x[0] = 1.0 / k;
+    }
+    const double k_tau = 1.0 / x[0];
+    fit.k_tau[j] = k_tau;
+    fit.friction_L[j] = std::max(0.0, x[1] * k_tau);
+    fit.friction_viscous[j] = std::max(0.0, x[2] * k_tau);
+    fit.residual_rms_Nm[j] = k_tau * std::sqrt((A * x - y).squaredNorm() / n);  // in torque units
+    fit.torque_rms_Nm[j] = k_tau * std::sqrt(y.squaredNorm() / n);
+  }
+  return fit;
+}
+
+}  // namespace haptel::calib

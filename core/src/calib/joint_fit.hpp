@@ -1,0 +1,77 @@
+// Least-squares identification of the joint model the estimators use, from a contact-free motion:
+//     K_τi I_i = [M_a(q) q̈ + C_a(q, q̇) q̇ + g_a(q) − J_Sᵀ w_load]_i + F_i(q̇_i),
+//     F_i = L_i tanh(k q̇_i / 2) + b_i q̇_i
+// (Eq. 3, the manipulator equation without contacts, Eq. 12's sigmoid written as a tanh, plus the
+// viscous term). As in the momentum observer, the rigid-body model is the arm up to the wrist sensor
+// (subscript a: the URDF model with the hand's mass taken out) and the hand's load comes from the sensor
+// (w_load = R_B_S (w_S − offset), on the arm at S, offset from fit_hand_payload), so a hand that differs from its nominal model, swings on
+// its soft wrist or carries fingers does not bias K_τ. Per joint the unknowns (K_τi, L_i, b_i) enter
+// linearly: one small least-squares problem per joint.
+// q̈ is the central difference of the measured q̇ over ±h samples (offline, so it need not be causal).
+//
+// What makes the problem well posed is the motion (excitation.hpp): gravity and inertia torques that
+// vary, and both directions at a range of speeds. A joint whose regressors are (nearly) collinear is
+// reported, not fitted.
+#pragma once
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "model/robot_model.hpp"
+
+namespace haptel::calib {
+
+using Vector6 = model::Vector6;
+
+struct CalibrationError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct CalibrationSample {
+  double t_s = 0.0;
+  Vector6 q = Vector6::Zero();          // rad
+  Vector6 qd = Vector6::Zero();         // rad/s
+  Vector6 current_A = Vector6::Zero();  // A
+  Vector6 w_S = Vector6::Zero();        // wrist sensor, S, about S's origin: N, N·m
+};
+
+struct JointFitSettings {
+  double friction_slope = 50.0;  // s/rad, Eq. 12's k (kept fixed: the paper's)
+  int derivative_half_width = 2; // h of the q̈ central difference, samples
+  // A joint whose rigid-body torque is too small to pin K_τ down (the last wrist joint turns the hand
+  // about its own axis: no gravity torque, almost no inertia) keeps this K_τ and gets only its friction
+  // fitted, in the torque units that K_τ gives. "Too small": K_τ's standard error above max_k_tau_se.
+  Vector6 k_tau_nominal = (Vector6() << 13.2, 13.2, 13.2, 9.3, 9.3, 9.3).finished();  // N·m/A
+  double max_k_tau_se = 0.005;  // relative
+};
+
+struct JointFit {
+  Vector6 k_tau = Vector6::Zero();             // N·m/A
+  Vector6 friction_L = Vector6::Zero();        // N·m
+  Vector6 friction_viscous = Vector6::Zero();  // N·m·s/rad
+  Vector6 residual_rms_Nm = Vector6::Zero();   // of the fitted torque balance
+  Vector6 torque_rms_Nm = Vector6::Zero();     // of the motor torque K_τ I it explains, for scale
+  Vector6 k_tau_se = Vector6::Zero();          // relative standard error of K_τ (of the full fit)
+  std::array<bool, 6> k_tau_fitted{};          // false: the nominal K_τ was kept (see JointFitSettings)
+  int samples = 0;
+};
+
+// The wrist sensor's own offset and the hand's weight, from the same motion (the wrist turns through
+// many orientations): w_S = offset + [f_g; c × f_g], f_g = R_B_Sᵀ m g_B, c the hand's CoG in S, a linear
+// least-squares problem in (offset, m, m·c). The hand's inertial loads are left out (the motion is slow;
+// they average out). The sensor sees what is beyond its measuring face: the hand, fingers included.
+struct HandPayload {
+  Vector6 offset_S = Vector6::Zero();           // N, N·m
+  double mass_kg = 0.0;
+  Eigen::Vector3d cog_S = Eigen::Vector3d::Zero();  // m, in S
+  double residual_rms_N = 0.0;                  // of the force rows
+};
+HandPayload fit_hand_payload(const model::RobotModel& model, const std::vector<CalibrationSample>& samples);
+
+// `model` is the estimators' model (hand included); offset_S the sensor's own offset (fit_hand_payload). Throws CalibrationError (too few samples, a joint not excited).
+JointFit fit_joint_model(const model::RobotModel& model, const Vector6& offset_S, const std::vector<CalibrationSample>& samples,
+                         const JointFitSettings& settings);
+
+}  // namespace haptel::calib

@@ -1,0 +1,182 @@
+// The calibration's parts against values planted by hand: a motion whose derivative is checked by finite
+// differences, and fits that must give back the K_τ, friction and payload that generated the data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <unistd.h>
+
+#include "calib/calibrate.hpp"
+#include "calib/calibrate_trial.hpp"
+#include "calib/excitation.hpp"
+#include "calib/joint_fit.hpp"
+
+using namespace haptel::calib;
+using haptel::model::Frame;
+using haptel::model::RobotModel;
+
+namespace {
+
+RobotModel ur5_with_hand(double mass = 0.5) {
+  haptel::model::ModelSpec spec;
+  spec.urdf_path = HAPTEL_UR5_URDF;
+  spec.hand_mass_kg = mass;
+  spec.hand_cog_E = Eigen::Vector3d(0, 0, 0.06);
+  return RobotModel(spec);
+}
+
+// Samples of the default motion at 125 Hz from the rigid-body model: the motor currents a robot with
+// (k_tau, L, b) would draw, the sensor reading of a hand (m, c_S) behind an offset, and noise.
+struct Planted {
+  Vector6 k_tau = (Vector6() << 13.6, 12.8, 13.6, 9.0, 9.6, 9.0).finished();
+  Vector6 L = (Vector6() << 8.0, 10.7, 8.2, 1.9, 2.1, 1.9).finished();
+  Vector6 b = (Vector6() << 0.8, 0.8, 0.6, 0.15, 0.15, 0.15).finished();
+  Vector6 offset_S = (Vector6() << 0.4, -0.3, 0.6, 0.02, -0.015, 0.01).finished();
+  double hand_kg = 0.52;
+  Eigen::Vector3d cog_S = Eigen::Vector3d(0.002, -0.001, 0.07);
+};
+
+std::vector<CalibrationSample> synthetic_samples(const RobotModel& model, const Planted& p, double current_noise_A) {
+  const Excitation motion(ExcitationSettings{}, ExcitationSettings{}.home);
+  const RobotModel arm = model.with_hand_mass(0.0);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<CalibrationSample> out;
+  const double dt = 0.008, h = 1e-5;
+  for (double t = motion.approach_end_s(); t <= motion.end_s(); t += dt) {
+    CalibrationSample s;
+    s.t_s = t;
+    s.q = motion.position(t);
+    s.qd = motion.velocity(t);
+    const Vector6 qdd = (motion.velocity(t + h) - motion.velocity(t - h)) / (2 * h);
+    // The hand as a point mass at c_S (quasi-static sensor model; its inertia is in neither side here).
+    const Eigen::Matrix3d R_B_S = model.pose(Frame::Sensor, s.q).linear();
+    const Eigen::Vector3d f_S = R_B_S.transpose() * (p.hand_kg * Eigen::Vector3d(0, 0, -9.81));
+    Vector6 load_S;
+    load_S << f_S, p.cog_S.cross(f_S);
+    s.w_S = p.offset_S + load_S;
+    Vector6 load_B;
+    load_B << R_B_S * load_S.head<3>(), R_B_S * load_S.tail<3>();
+    const Vector6 tau_motor = arm.mass(s.q) * qdd + arm.coriolis(s.q, s.qd) + arm.gravity(s.q) -
+                              model.jacobian(Frame::Sensor, s.q).transpose() * load_B;
+    for (int j = 0; j < 6; ++j) {
+      const double friction = p.L[j] * std::tanh(25.0 * s.qd[j]) + p.b[j] * s.qd[j];
+      s.current_A[j] = (tau_motor[j] + friction) / p.k_tau[j] + current_noise_A * noise(rng);
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(CalibrationExcitation, StartsWhereTheRobotIsEndsAtRestAndItsVelocityIsTheDerivative) {
+  const Vector6 q_start = (Vector6() << 0.2, -1.2, 1.0, 0.1, 1.4, -1.0).finished();
+  const ExcitationSettings s;
+  const Excitation m(s, q_start);
+  EXPECT_LT((m.position(0.0) - q_start).norm(), 1e-12);
+  EXPECT_LT(m.velocity(0.0).norm(), 1e-12);
+  EXPECT_LT((m.position(m.approach_end_s()) - s.home).norm(), 1e-12);
+  EXPECT_LT((m.position(m.end_s()) - s.home).norm(), 1e-9);
+  EXPECT_LT(m.velocity(m.end_s()).norm(), 1e-9);
+  const double h = 1e-6;
+  double reach[6] = {0, 0, 0, 0, 0, 0};
+  for (double t = 0.05; t < m.end_s(); t += 0.137) {
+    const Vector6 fd = (m.position(t + h) - m.position(t - h)) / (2 * h);
+    EXPECT_LT((m.velocity(t) - fd).norm(), 1e-6) << "t = " << t;
+    if (m.swinging(t))
+      for (int j = 0; j < 6; ++j) reach[j] = std::max(reach[j], std::abs(m.position(t)[j] - s.home[j]));
+  }
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_GT(reach[j], 0.9 * s.amplitude[j]) << "joint " << j + 1;
+    EXPECT_LE(reach[j], s.amplitude[j] + 1e-9) << "joint " << j + 1;
+  }
+  // The position correction pulls a lagging robot back onto the reference.
+  const double t = m.approach_end_s() + 5.0;
+  const Vector6 behind = m.position(t) - Vector6::Constant(0.01);
+  EXPECT_LT(((m.command(t, behind) - m.velocity(t)) - Vector6::Constant(s.position_gain * 0.01)).norm(), 1e-12);
+  ExcitationSettings bad;
+  bad.fade_s = 20.0;
+  EXPECT_THROW(Excitation(bad, q_start), std::invalid_argument);
+}
+
+TEST(CalibrationFit, RecoversThePlantedPayloadAndJointModel) {
+  const RobotModel model = ur5_with_hand();
+  const Planted p;
+  const auto samples = synthetic_samples(model, p, 0.02);
+  const HandPayload hand = fit_hand_payload(model, samples);
+  // Offset and weight separate only through the wrist's orientations; the combination the joint fit
+  // uses (w_S − offset) is what must be right, and the mass within a few per cent.
+  EXPECT_NEAR(hand.mass_kg, p.hand_kg, 0.02 * p.hand_kg);
+  EXPECT_LT(hand.residual_rms_N, 1e-6);
+  JointFitSettings settings;
+  const JointFit fit = fit_joint_model(model, hand.offset_S, samples, settings);
+
+  for (int j = 0; j < 6; ++j) {
+    SCOPED_TRACE("joint " + std::to_string(j + 1));
+    if (fit.k_tau_fitted[static_cast<std::size_t>(j)]) {
+      EXPECT_NEAR(fit.k_tau[j], p.k_tau[j], 0.005 * p.k_tau[j]);
+      EXPECT_NEAR(fit.friction_L[j], p.L[j], 0.02 * p.L[j]);
+      EXPECT_NEAR(fit.friction_viscous[j], p.b[j], 0.1 * p.b[j] + 0.01);
+    } else {
+      // K_τ kept at the nominal value: friction comes out in that K_τ's torque units.
+      EXPECT_EQ(fit.k_tau[j], settings.k_tau_nominal[j]);
+      const double scale = settings.k_tau_nominal[j] / p.k_tau[j];
+      EXPECT_NEAR(fit.friction_L[j], p.L[j] * scale, 0.03 * p.L[j]);
+    }
+  }
+  // Joints 2 and 3 carry the arm's weight: K_τ must be identified there.
+  EXPECT_TRUE(fit.k_tau_fitted[1]);
+  EXPECT_TRUE(fit.k_tau_fitted[2]);
+  // The last wrist joint turns the hand about its own axis: no torque to identify K_τ with.
+  EXPECT_FALSE(fit.k_tau_fitted[5]);
+}
+
+TEST(CalibrationFit, AJointThatDoesNotMoveIsReportedNotFitted) {
+  const RobotModel model = ur5_with_hand();
+  Planted p;
+  auto samples = synthetic_samples(model, p, 0.0);
+  for (auto& s : samples) {
+    s.qd[2] = 0.0;
+    s.current_A[2] = 0.0;
+  }
+  try {
+    (void)fit_joint_model(model, p.offset_S, samples, JointFitSettings{});
+    FAIL() << "expected a CalibrationError";
+  } catch (const CalibrationError& e) {
+    EXPECT_NE(std::string(e.what()).find("joint 3"), std::string::npos) << e.what();
+  }
+  samples.resize(100);
+  EXPECT_THROW((void)fit_joint_model(model, p.offset_S, samples, JointFitSettings{}), CalibrationError);
+}
+
+TEST(CalibrationFile, RoundTripsAndNamesTheLineOfABadKey) {
+  CalibrationResult r;
+  r.fit.k_tau = (Vector6() << 13.5, 12.75, 13.6, 9.1, 9.3, 9.3).finished();
+  r.fit.friction_L = (Vector6() << 7.9, 10.6, 8.3, 1.9, 2.0, 2.0).finished();
+  r.fit.friction_viscous = (Vector6() << 0.8, 0.9, 0.55, 0.14, 0.15, 0.15).finished();
+  const auto dir = std::filesystem::temp_directory_path() / ("haptel_calib_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto good = (dir / "calibration.yaml").string();
+  std::ofstream(good) << calibration_yaml(r, "a test");
+  const auto overrides = calibration_overrides_from_file(good);
+  ASSERT_EQ(overrides.size(), 3u);
+  EXPECT_EQ(overrides[0].rfind("estimation.k_tau=13.5", 0), 0u) << overrides[0];
+  EXPECT_NE(overrides[2].find("estimation.friction_viscous=0.8"), std::string::npos) << overrides[2];
+
+  const auto bad = (dir / "bad.yaml").string();
+  std::ofstream(bad) << "estimation:\n  k_tau: [1, 2, 3, 4, 5, 6]\n  observer_gain: 80\n";
+  try {
+    (void)calibration_overrides_from_file(bad);
+    FAIL() << "expected a CalibrationError";
+  } catch (const CalibrationError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad + ":3: estimation.observer_gain: unknown key"), std::string::npos) << e.what();
+  }
+  std::ofstream(bad) << "estimation:\n  k_tau: [1, 2, 3]\n";
+  EXPECT_THROW((void)calibration_overrides_from_file(bad), CalibrationError);
+  EXPECT_THROW((void)calibration_overrides_from_file((dir / "missing.yaml").string()), CalibrationError);
+  std::filesystem::remove_all(dir);
+}
