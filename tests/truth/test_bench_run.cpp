@@ -222,3 +222,47 @@ TEST(ContactBench, RefusesBadOptions) {
   o = small_options(0);
   EXPECT_THROW(run_contact_bench(o), BenchError);
 }
+
+TEST(ContactBench, AutoCalibrationFindsTheSimulatedRobotsTorqueConstantsAndFriction) {
+  // The backend's default "true" robot misses the nominal values by 3 %, signs +,-,+,-,+,- per joint;
+  // calibrated on that robot, joints 2 and 3 (the ones carrying the arm's weight) must come out within
+  // 0.5 % of the simulated K_tau and L, which the nominal values miss by 3 %.
+  auto o = small_options(1);
+  o.estimators = {"momentum_observer"};
+  o.estimator_overrides = {{"haptic_map.threshold", "6"}};
+  const ContactBenchRun run = run_contact_bench(o);
+  ASSERT_EQ(run.calibration.size(), 3u);
+  EXPECT_EQ(run.calibration_source.rfind("auto", 0), 0u) << run.calibration_source;
+  auto list = [&](const std::string& key) {
+    for (const auto& [k, v] : run.calibration)
+      if (k == key) {
+        std::vector<double> xs;
+        std::stringstream in(v);
+        for (std::string item; std::getline(in, item, ',');) xs.push_back(std::stod(item));
+        return xs;
+      }
+    ADD_FAILURE() << key << " missing";
+    return std::vector<double>(6, 0.0);
+  };
+  const auto k_tau = list("estimation.k_tau");
+  const auto L = list("estimation.friction_L");
+  const auto b = list("estimation.friction_viscous");
+  EXPECT_NEAR(k_tau[1], 13.2 * 0.97, 0.005 * 13.2);
+  EXPECT_NEAR(k_tau[2], 13.2 * 1.03, 0.005 * 13.2);
+  EXPECT_NEAR(L[1], 11.0 * 0.97, 0.005 * 11.0);
+  EXPECT_NEAR(L[2], 8.0 * 1.03, 0.01 * 8.0);
+  // The viscous friction the paper's Eq. 12 leaves out (backend default 0.8 N·m·s/rad on joints 1-3)
+  // is found too (the simulation's own joint losses add to it, hence the one-sided bound).
+  EXPECT_GT(b[0], 0.7);
+  EXPECT_GT(b[2], 0.5);
+  // The override reached the pipelines (it is part of the run's settings, so shards must agree on it).
+  EXPECT_NE(run.settings.find("haptic_map.threshold=6"), std::string::npos);
+
+  o.calibration = "nominal";
+  EXPECT_TRUE(run_contact_bench(o).calibration.empty());
+  o.calibration = "/no/such/calibration.yaml";
+  EXPECT_THROW(run_contact_bench(o), BenchError);
+  o.calibration = "auto";
+  o.estimator_overrides = {{"estimation.no_such_key", "1"}};
+  EXPECT_THROW(run_contact_bench(o), BenchError);
+}

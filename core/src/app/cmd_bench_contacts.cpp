@@ -33,6 +33,7 @@ void add_bench_contacts(CLI::App& app) {
     std::string shard = "1/1";
     bool quiet = false;
     std::vector<std::string> backend_params;
+    std::vector<std::string> sets;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = bench->add_subcommand(
@@ -49,6 +50,13 @@ void add_bench_contacts(CLI::App& app) {
   cmd->add_option("--backend-param", args->backend_params,
                   "override a parameter of the backend plug-in, KEY=VALUE (repeatable; see `haptel plugins --describe bullet`); "
                   "default: its declared defaults (default noise and model mismatch)");
+  cmd->add_option("--calibration", args->options.calibration,
+                  "estimators' joint model: auto (identify it on the simulated robot first, as `haptel calibrate` does), "
+                  "nominal (the config defaults) or a calibration FILE")
+      ->capture_default_str();
+  cmd->add_option("--set", args->sets,
+                  "override a pipeline config value of every estimator configuration, key.path=value (repeatable), "
+                  "e.g. estimation.observer_gain=100");
   cmd->add_flag("--quiet", args->quiet, "no progress bar");
   cmd->add_option("--trace", args->options.trace_episode,
                   "write the per-cycle trace of this episode (truth, command, estimators) to OUT/trace_<index>.csv");
@@ -64,6 +72,11 @@ void add_bench_contacts(CLI::App& app) {
         if (eq == std::string::npos || eq == 0)
           throw haptel::bench::BenchError("--backend-param: expected KEY=VALUE, got '" + kv + "'");
         o.backend_params.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      }
+      for (const auto& kv : args->sets) {
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0) throw haptel::bench::BenchError("--set: expected key.path=value, got '" + kv + "'");
+        o.estimator_overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
       }
       o.progress = show_progress(args->quiet) ? &std::cerr : nullptr;
       if (o.trace_episode >= 0) {

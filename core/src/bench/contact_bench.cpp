@@ -19,6 +19,8 @@
 #include <string_view>
 #include <thread>
 
+#include "calib/calibrate.hpp"
+#include "calib/calibrate_trial.hpp"
 #include "config/trial_config.hpp"
 #include "log/log_row.hpp"
 #include "model/robot_model.hpp"
@@ -68,7 +70,7 @@ config::Values estimator_values(const std::string& name) {
     v.set("estimation.arm_wrench_map", "consistent");
   } else if (name == "momentum_observer") {
     v.set("estimation.estimator", "momentum_observer");
-    v.set("estimation.arm_wrench_map", "consistent");
+    v.set("estimation.arm_wrench_map", "contact_link");
   } else {
     std::string list;
     for (const auto& n : estimator_names()) list += (list.empty() ? "" : ", ") + n;
@@ -134,6 +136,7 @@ struct Shared {
   const plugin::PluginInfo& backend;
   std::vector<std::pair<std::string, std::string>> backend_kv;
   std::vector<std::string> estimators;
+  std::vector<std::pair<std::string, std::string>> calibration;  // estimation.* overrides
   std::vector<int> indices;
   std::string urdf;
   std::string tmp_dir;
@@ -151,7 +154,11 @@ class Worker {
         model_(stages::model_spec_from_config(stages::default_stage_values(), s.urdf)),
         table_(truth::scene_shapes_from_file("").front()),
         planner_(model_, truth::robot_shapes_from_urdf(s.urdf, model_.link_names()), table_, s.opt.planner) {
-    for (const auto& name : s.estimators) values_.push_back(estimator_values(name));
+    for (const auto& name : s.estimators) {
+      values_.push_back(estimator_values(name));
+      for (const auto& [key, value] : s.calibration) values_.back().set(key, value);
+      for (const auto& [key, value] : s.opt.estimator_overrides) values_.back().set(key, value);
+    }
     axes_arm_ = stages::read_pipeline_config(values_.front()).haptic.upper_arm_axes;
     axes_hand_ = stages::read_pipeline_config(values_.front()).haptic.forearm_axes;
     // The ground truth's defaults, but distances are only needed near contact here (the benchmark scores
@@ -343,6 +350,7 @@ class Worker {
       if (ch == truth::Channel::Hand) c.scripted_hand = true;
     }
     c.arm_joint = s.arm_link > 0 ? joint_of_link_[static_cast<std::size_t>(s.arm_link)] : 0;
+    c.tau_arm_max = static_cast<float>(truth::true_arm_torque(truth, std::span<const haptel_true_contact>(contacts, n)).cwiseAbs().maxCoeff());
     const double thr = s_.opt.scoring.threshold_N;
     if (c.f_arm >= thr || c.f_hand >= thr) {
       const Eigen::Matrix3d R_E_B = model_.pose(model::Frame::Tip, q).linear().transpose();
@@ -379,6 +387,8 @@ std::string settings_text(const ContactBenchOptions& o, const std::vector<std::p
   s << "scoring: threshold " << c.threshold_N << " strong " << c.strong_N << " gap " << c.event_gap_cycles << " settle "
     << c.free_settle_s << "; backend " << o.backend << ":";
   for (const auto& [k, v] : kv) s << " " << k << "=" << v;
+  if (!o.estimator_overrides.empty()) s << "; estimators:";
+  for (const auto& [k, v] : o.estimator_overrides) s << " " << k << "=" << v;
   return s.str();
 }
 
@@ -395,6 +405,67 @@ void print_progress(std::ostream& out, std::size_t done, std::size_t total, doub
   out << line << (final ? "\n" : "") << std::flush;
 }
 
+// The estimators' joint model for the sweep (ContactBenchOptions::calibration). "auto" runs the
+// calibration routine on a backend instance with the sweep's parameters on the bare table (the episodes'
+// obstacles are not needed to identify a joint model), seeded from the sweep's seed so every shard gets
+// the same result.
+std::vector<std::pair<std::string, std::string>> sweep_calibration(const ContactBenchOptions& o, const plugin::PluginInfo& info,
+                                                                   const std::vector<std::pair<std::string, std::string>>& kv,
+                                                                   std::string& source) {
+  if (o.calibration == "nominal") {
+    source = "nominal";
+    return {};
+  }
+  if (o.calibration != "auto") {
+    source = "file " + o.calibration;
+    std::vector<std::pair<std::string, std::string>> out;
+    try {
+      for (const auto& line : calib::calibration_overrides_from_file(o.calibration)) {
+        const auto eq = line.find('=');
+        out.emplace_back(line.substr(0, eq), line.substr(eq + 1));
+      }
+    } catch (const calib::CalibrationError& e) {
+      throw BenchError(std::string("--calibration: ") + e.what());
+    }
+    return out;
+  }
+  const config::Values defaults = stages::default_stage_values();
+  const model::RobotModel model(stages::model_spec_from_config(defaults, o.urdf_path));
+  truth::GroundTruth truth(model, truth::robot_shapes_from_urdf(o.urdf_path, model.link_names()), truth::scene_shapes_from_file(""),
+                           truth::read_truth_config(truth::default_truth_values()));
+  HostContext host_ctx;
+  haptel_host host{};
+  host.struct_size = sizeof host;
+  host.ctx = &host_ctx;
+  host.log = bench_host_log;
+  host.now_ns = bench_host_now;
+  host.urdf_path = o.urdf_path.c_str();
+  host.scene_path = "";
+  host.out_dir = "";
+  host.seed = o.seed ^ 0x63616c6962ULL;  // "calib": not any episode's seed
+  host.realtime = 0;
+  plugin::ParamSet params(kv);
+  plugin::BackendInstance backend(info, &host, params);
+  haptel_backend_info binfo{};
+  backend.configure(binfo);
+  backend.activate();
+  calib::CalibrationOptions copt;
+  copt.fit.k_tau_nominal = stages::read_pipeline_config(defaults).estimation.k_tau;
+  calib::CalibrationResult result;
+  try {
+    result = calib::calibrate(backend, static_cast<double>(binfo.period_ns) * 1e-9, model, truth, copt);
+  } catch (const calib::CalibrationError& e) {
+    throw BenchError(std::string("--calibration auto: ") + e.what());
+  }
+  backend.deactivate();
+  std::ostringstream text;
+  text << "auto (" << result.fit.samples << " samples, fit residual RMS";
+  for (int j = 0; j < 6; ++j) text << (j ? "," : " ") << std::setprecision(3) << result.fit.residual_rms_Nm[j];
+  text << " N·m)";
+  source = text.str();
+  return calib::calibration_values(result.fit);
+}
+
 }  // namespace
 
 ContactBenchRun run_contact_bench(const ContactBenchOptions& o) {
@@ -404,7 +475,18 @@ ContactBenchRun run_contact_bench(const ContactBenchOptions& o) {
     throw BenchError("--shard: expected K/N with 1 <= K <= N, got " + std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n));
   if (o.urdf_path.empty() || !fs::exists(o.urdf_path)) throw BenchError("robot model '" + o.urdf_path + "' not found");
   std::vector<std::string> estimators = o.estimators.empty() ? estimator_names() : o.estimators;
-  for (const auto& e : estimators) (void)estimator_values(e);  // unknown names fail here, with the list
+  for (const auto& e : estimators) {  // unknown names and bad overrides fail here, before any episode
+    config::Values v = estimator_values(e);
+    for (const auto& [key, value] : o.estimator_overrides) {
+      if (!v.has(key)) throw BenchError("--set " + key + ": not a pipeline config key");
+      v.set(key, value);
+    }
+    try {
+      (void)stages::read_pipeline_config(v);
+    } catch (const std::exception& ex) {
+      throw BenchError(std::string("--set: ") + ex.what());
+    }
+  }
   for (std::size_t i = 0; i < estimators.size(); ++i)
     for (std::size_t j = i + 1; j < estimators.size(); ++j)
       if (estimators[i] == estimators[j]) throw BenchError("--estimator: '" + estimators[i] + "' given twice");
@@ -434,8 +516,12 @@ ContactBenchRun run_contact_bench(const ContactBenchOptions& o) {
   if (mkdtemp(tmpl.data()) == nullptr) throw BenchError("cannot create a temporary folder for the episodes' scene files");
   const std::string tmp_dir(tmpl.data());
 
+  std::string calibration_source;
+  const auto calibration = sweep_calibration(o, *info, kv, calibration_source);
+
   Shared shared(o, *info);
   shared.backend_kv = kv;
+  shared.calibration = calibration;
   shared.estimators = estimators;
   shared.urdf = o.urdf_path;
   shared.tmp_dir = tmp_dir;
@@ -478,6 +564,8 @@ ContactBenchRun run_contact_bench(const ContactBenchOptions& o) {
   run.shards = std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n);
   run.estimators = estimators;
   run.settings = settings_text(o, kv);
+  run.calibration_source = calibration_source;
+  run.calibration = calibration;
   run.episodes = std::move(shared.results);
   run.scoring = o.scoring;
   run.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();

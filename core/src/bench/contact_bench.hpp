@@ -43,6 +43,14 @@ struct ContactBenchOptions {
   std::vector<std::string> plugin_path;  // plug-in search path; empty: the default one
   PlannerSettings planner;
   ScoringSettings scoring;
+  // The estimators' joint model (K_τ, friction L, viscous b): "auto" identifies it first on the
+  // benchmark's own simulated robot with `haptel calibrate`'s routine (as a user would on a real one),
+  // "nominal" keeps the config defaults (the paper's values, which the simulated robot deliberately
+  // misses by the backend's mismatch), anything else is a calibration file.
+  std::string calibration = "auto";
+  // Pipeline config overrides for every estimator configuration (key.path, value), after the
+  // calibration: e.g. estimation.observer_gain, haptic_map.threshold.
+  std::vector<std::pair<std::string, std::string>> estimator_overrides;
   std::ostream* progress = nullptr;      // progress bar (a terminal), nullptr: quiet
   // Per-cycle trace of one episode (ground truth, command, every estimator) as CSV; -1: none.
   int trace_episode = -1;
@@ -55,6 +63,8 @@ struct ContactBenchRun {
   std::string shards;                    // "1/1", or the merged shards, e.g. "1/2+2/2"
   std::vector<std::string> estimators;
   std::string settings;                  // canonical text of the settings that change results
+  std::string calibration_source;        // "auto (...)", "nominal" or the file
+  std::vector<std::pair<std::string, std::string>> calibration;  // estimation.* overrides every estimator got
   double wall_s = 0;                     // sum over the merged runs
   std::vector<EpisodeResult> episodes;   // sorted by index
   ScoringSettings scoring;

@@ -26,6 +26,18 @@ constexpr const char* kRawFormat = "haptel-bench-contacts-raw/1";
 // NaN (an undefined figure, e.g. a recall without events) is null in JSON.
 ordered_json num(double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr); }
 
+// Where the estimators' joint model came from and its values (lists as numbers).
+ordered_json calibration_json(const ContactBenchRun& run) {
+  ordered_json values = ordered_json::object();
+  for (const auto& [key, list] : run.calibration) {
+    ordered_json xs = ordered_json::array();
+    std::stringstream in(list);
+    for (std::string item; std::getline(in, item, ',');) xs.push_back(std::stod(item));
+    values[key.substr(key.find('.') + 1)] = xs;
+  }
+  return {{"source", run.calibration_source}, {"values", values}};
+}
+
 ordered_json confusion_json(const std::array<std::array<int64_t, kClasses>, kClasses>& c) {
   ordered_json labels = ordered_json::array(), counts = ordered_json::array();
   for (int i = 0; i < kClasses; ++i) {
@@ -101,7 +113,7 @@ std::string raw_json(const ContactBenchRun& run) {
   json episodes = json::array();
   for (const auto& ep : run.episodes) {
     json events = json::array();
-    for (const auto& ev : ep.events) events.push_back({ev.channel, ev.begin, ev.end, ev.peak_N, ev.joint, ev.scripted});
+    for (const auto& ev : ep.events) events.push_back({ev.channel, ev.begin, ev.end, ev.peak_N, ev.joint, ev.scripted, ev.peak_tau_Nm});
     json ests = json::array();
     for (const auto& c : ep.estimators) {
       json outcomes = json::array();
@@ -133,6 +145,8 @@ std::string raw_json(const ContactBenchRun& run) {
                {"shards", run.shards},
                {"estimators", run.estimators},
                {"settings", run.settings},
+               {"calibration_source", run.calibration_source},
+               {"calibration", run.calibration},
                {"scoring",
                 {run.scoring.threshold_N, run.scoring.strong_N, run.scoring.event_gap_cycles, run.scoring.free_settle_s}},
                {"wall_s", run.wall_s},
@@ -152,6 +166,8 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
     run.shards = root.at("shards").get<std::string>();
     run.estimators = root.at("estimators").get<std::vector<std::string>>();
     run.settings = root.at("settings").get<std::string>();
+    run.calibration_source = root.at("calibration_source").get<std::string>();
+    run.calibration = root.at("calibration").get<std::vector<std::pair<std::string, std::string>>>();
     const auto& sc = root.at("scoring");
     run.scoring.threshold_N = sc.at(0), run.scoring.strong_N = sc.at(1), run.scoring.event_gap_cycles = sc.at(2),
     run.scoring.free_settle_s = sc.at(3);
@@ -164,6 +180,7 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
       for (const auto& v : je.at("events")) {
         TruthEvent ev;
         ev.channel = v.at(0), ev.begin = v.at(1), ev.end = v.at(2), ev.peak_N = v.at(3), ev.joint = v.at(4), ev.scripted = v.at(5);
+        ev.peak_tau_Nm = v.size() > 6 ? v.at(6).get<float>() : 0.0f;
         ep.events.push_back(ev);
       }
       for (const auto& jc : je.at("estimators")) {
@@ -217,7 +234,8 @@ std::string metrics_json(const ContactBenchRun& run) {
                               {"direction_accuracy", num(m.direction_accuracy)},
                               {"confusion", confusion_json(m.confusion)}};
   }
-  ordered_json root = {{"episodes", run.episodes.size()}, {"seed", run.seed}, {"wall_s", run.wall_s}, {"estimators", est}};
+  ordered_json root = {{"episodes", run.episodes.size()}, {"seed", run.seed}, {"wall_s", run.wall_s},
+                       {"calibration", calibration_json(run)}, {"estimators", est}};
   return root.dump(2) + "\n";
 }
 
@@ -259,6 +277,7 @@ std::string details_json(const ContactBenchRun& run) {
         {"arm_events_by_joint", m.events_by_joint},      {"arm_events_detected_by_joint", m.detected_by_joint},
         {"cycles", m.cycles},
         {"events", m.events},                            {"events_10N", m.events_10N},
+        {"recall_10N_observable", num(m.recall_10N_observable)}, {"events_10N_observable", m.events_10N_observable},
         {"confusion", confusion_json(m.confusion)}};
   }
   ordered_json kinds_j = ordered_json::object();
@@ -274,13 +293,14 @@ std::string details_json(const ContactBenchRun& run) {
                        {"protective_stops", stops},
                        {"geometry_disagreement_cycles", disagree},
                        {"settings", run.settings},
+                       {"calibration", calibration_json(run)},
                        {"estimators", est}};
   return root.dump(2) + "\n";
 }
 
 std::string events_csv(const ContactBenchRun& run) {
   std::ostringstream out;
-  out << "episode,kind,event,channel,source,joint,onset_s,duration_s,peak_force_N";
+  out << "episode,kind,event,channel,source,joint,onset_s,duration_s,peak_force_N,peak_joint_torque_Nm";
   for (const auto& e : run.estimators) out << "," << e << "_detected," << e << "_latency_ms";
   out << "\n";
   char buf[64];
@@ -289,8 +309,8 @@ std::string events_csv(const ContactBenchRun& run) {
       const TruthEvent& ev = ep.events[i];
       out << ep.index << "," << ep.kind << "," << i << "," << (ev.channel == 1 ? "arm" : "hand") << ","
           << (ev.scripted ? "scripted" : "obstacle") << "," << ev.joint << ",";
-      std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.2f", (ev.begin + 1) * ep.period_s, (ev.end - ev.begin + 1) * ep.period_s,
-                    static_cast<double>(ev.peak_N));
+      std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.2f,%.2f", (ev.begin + 1) * ep.period_s, (ev.end - ev.begin + 1) * ep.period_s,
+                    static_cast<double>(ev.peak_N), static_cast<double>(ev.peak_tau_Nm));
       out << buf;
       for (const auto& c : ep.estimators) {
         const EventOutcome& o = c.outcomes[i];
@@ -324,7 +344,9 @@ std::string metrics_markdown(const ContactBenchRun& run) {
      << ", wall " << fixed(run.wall_s, 1) << " s, simulated " << fixed(sim_s, 0) << " s, " << cycles << " scored cycles. Kinds:";
   for (const auto& [k, n] : kinds) md << " " << k << " " << n << ";";
   md << " protective stops " << stops << "; cycles where FCL and the simulation's contacts disagree on a channel "
-     << disagree << ".\n\n";
+     << disagree << ".\n\nEstimators' joint model: " << run.calibration_source;
+  for (const auto& [k, v] : run.calibration) md << "; " << k << " = " << v;
+  md << ".\n\n";
   auto row = [&](const std::string& name, const std::string& target, auto value) {
     md << "| " << name << " |";
     for (const auto& m : metrics) md << " " << value(m) << " |";
@@ -343,6 +365,8 @@ std::string metrics_markdown(const ContactBenchRun& run) {
   row("event precision arm / hand", "", [](const M& m) { return pct(m.event_precision_arm) + " / " + pct(m.event_precision_hand); });
   row("event recall arm / hand", "", [](const M& m) { return pct(m.event_recall_arm) + " / " + pct(m.event_recall_hand); });
   row("recall, events >= 10 N", ">= 99 %", [](const M& m) { return pct(m.recall_10N) + " (" + std::to_string(m.events_10N) + ")"; });
+  row("recall, events >= 10 N whose true joint torque reaches " + fixed(run.scoring.observable_Nm, 1) + " N·m", "",
+      [](const M& m) { return pct(m.recall_10N_observable) + " (" + std::to_string(m.events_10N_observable) + ")"; });
   row("recall, cycles >= 10 N", "", [](const M& m) { return pct(m.recall_10N_cycles); });
   row("false alarms / min, smooth motion", "", [](const M& m) { return fixed(m.false_alarms_per_min, 3); });
   row("false alarms / min, incl. sudden stops", "<= 0.1", [](const M& m) {
@@ -411,6 +435,8 @@ ContactBenchRun merge_bench_runs(const std::vector<ContactBenchRun>& runs) {
   out.n = first.n;
   out.estimators = first.estimators;
   out.settings = first.settings;
+  out.calibration_source = first.calibration_source;
+  out.calibration = first.calibration;
   out.scoring = first.scoring;
   std::set<int> seen;
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -420,6 +446,8 @@ ContactBenchRun merge_bench_runs(const std::vector<ContactBenchRun>& runs) {
     if (r.n != first.n) throw BenchError("merge: " + which + " is a sweep of " + std::to_string(r.n) + " episodes, the first of " + std::to_string(first.n));
     if (r.estimators != first.estimators) throw BenchError("merge: " + which + " scored other estimators than the first");
     if (r.settings != first.settings) throw BenchError("merge: " + which + " ran with other settings than the first");
+    if (r.calibration != first.calibration)
+      throw BenchError("merge: " + which + " ran with another estimator calibration than the first");
     for (const auto& ep : r.episodes) {
       if (!seen.insert(ep.index).second) throw BenchError("merge: episode " + std::to_string(ep.index) + " appears twice (" + which + ")");
       out.episodes.push_back(ep);

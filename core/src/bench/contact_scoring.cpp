@@ -81,6 +81,7 @@ EpisodeResult score_episode(int index, const std::string& kind, double period_s,
       ev.end = run.end;
       for (int k = run.begin; k <= run.end; ++k) {
         ev.peak_N = std::max(ev.peak_N, ch == 1 ? T(k).f_arm : T(k).f_hand);
+        if (ch == 1) ev.peak_tau_Nm = std::max(ev.peak_tau_Nm, T(k).tau_arm_max);
         if (ch == 1) ev.joint = std::max(ev.joint, T(k).arm_joint);
         ev.scripted = ev.scripted || (ch == 1 ? T(k).scripted_arm : T(k).scripted_hand);
       }
@@ -202,7 +203,7 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
   EstimatorMetrics m;
   EstimatorCounts sum;
   std::vector<double> latencies;
-  int64_t strong = 0, strong_detected = 0;
+  int64_t strong = 0, strong_detected = 0, strong_observable_detected = 0;
   double free_s = 0, free_no_stop_s = 0;
   auto add = [](EstimatorCounts::Channel& a, const EstimatorCounts::Channel& b) {
     a.tp += b.tp, a.fp += b.fp, a.fn += b.fn, a.tn += b.tn;
@@ -239,6 +240,10 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
       if (ep.events[i].peak_N >= settings.strong_N) {
         ++strong;
         if (c.outcomes[i].detected) ++strong_detected;
+        if (ep.events[i].channel == 2 || ep.events[i].peak_tau_Nm >= settings.observable_Nm) {
+          ++m.events_10N_observable;
+          if (c.outcomes[i].detected) ++strong_observable_detected;
+        }
       }
     }
     m.events += static_cast<int64_t>(ep.events.size());
@@ -261,6 +266,7 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
   prf(sum.hand, m.precision_hand, m.recall_hand, m.f1_hand);
   m.events_10N = strong;
   m.recall_10N = ratio(static_cast<double>(strong_detected), static_cast<double>(strong));
+  m.recall_10N_observable = ratio(static_cast<double>(strong_observable_detected), static_cast<double>(m.events_10N_observable));
   m.recall_10N_cycles = ratio(static_cast<double>(sum.arm.detected_10N + sum.hand.detected_10N),
                               static_cast<double>(sum.arm.cycles_10N + sum.hand.cycles_10N));
   m.free_minutes = free_s / 60.0;

@@ -14,6 +14,10 @@
 //    time from the run's first cycle to the first such cycle, measured only when the channel was off in
 //    the cycle before the onset (an estimator already buzzing from noise has no latency to speak of).
 //    recall_10N: detected share of the events whose peak force is at least 10 N (both channels).
+//    recall_10N_observable (details.json, metrics.md): the same over the events a joint-torque estimator
+//    can see at all: hand events, and arm events whose true contact torque reaches observable_Nm on
+//    some joint (a push whose line of action passes near the joint axes loads the structure, not the
+//    motors).
 //  - FALSE ALARM: the estimator's channel switches on in a contact-free cycle: no contact of any kind
 //    (geometric or force) in that cycle or the 0.2 s before it. false_alarms_per_min_stops counts them
 //    over all contact-free time; false_alarms_per_min leaves out the 0.5 s after each sudden stop (both
@@ -61,6 +65,7 @@ struct TruthCycle {
   bool touch_arm = false, touch_hand = false;  // any contact on the channel (geometry or force > 0)
   bool scripted_arm = false, scripted_hand = false;  // a scripted force acts on the channel
   float f_arm = 0, f_hand = 0;  // |resultant true force| per channel, N
+  float tau_arm_max = 0;        // max_i |τ_i| of the true arm contacts' joint torques, N·m
   int arm_joint = 0;            // joint moving the most distal arm link in contact (1..6), 0 none
   int motor_arm = -1, motor_hand = -1;  // motor the true normal calls for (0..3), -1 none
   bool geometry_agrees = true;  // FCL sees a contact on every channel that carries >= threshold force
@@ -71,6 +76,7 @@ struct TruthEvent {
   int channel = 1;  // 1 arm, 2 hand
   int begin = 0, end = 0;  // cycle indices, inclusive
   float peak_N = 0;
+  float peak_tau_Nm = 0;  // arm: largest true joint torque during the event (what currents can see)
   int joint = 0;    // arm: isolation target (1..6); hand: 0
   bool scripted = false;
 };
@@ -118,6 +124,7 @@ struct EpisodeResult {
 struct ScoringSettings {
   double threshold_N = 5.0;       // haptic_map.threshold
   double strong_N = 10.0;         // recall_10N
+  double observable_Nm = 1.0;     // recall_10N_observable: ~3x the calibrated joint model's residual RMS
   int event_gap_cycles = 3;       // runs closer than this are one event/alarm
   double free_settle_s = 0.2;     // contact-free only this long after any contact
 };
@@ -139,6 +146,8 @@ struct EstimatorMetrics {
   double noise_hand_p50_N = 0, noise_hand_p95_N = 0, noise_hand_p99_N = 0;
   std::array<int64_t, 6> events_by_joint{}, detected_by_joint{};
   int64_t cycles = 0, events = 0, events_10N = 0, false_alarms = 0, latency_samples = 0;
+  double recall_10N_observable = 0;
+  int64_t events_10N_observable = 0;
   double free_minutes = 0, free_minutes_no_stop = 0;
 };
 

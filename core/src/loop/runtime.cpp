@@ -101,25 +101,6 @@ double norm_of(const log::LogRow& row, int offset, int n) {
   return std::sqrt(sum);
 }
 
-// The joint torques the true arm contacts exert (the quantity tau_k estimates): for each contact on an
-// arm link, tau_j += (z_j x (p - o_j)) . f for the joints j proximal to that link, with the joint axes
-// and origins from the links' poses (every joint turns about +z of its child link, model-frames).
-Eigen::Matrix<double, 6, 1> true_arm_torque(const truth::GroundTruth& gt, std::span<const haptel_true_contact> contacts) {
-  Eigen::Matrix<double, 6, 1> tau = Eigen::Matrix<double, 6, 1>::Zero();
-  const auto& poses = gt.link_poses();
-  for (const auto& c : contacts) {
-    const int link = gt.link_index(c.link);
-    if (link <= 0 || gt.channel_of(link) != truth::Channel::Arm) continue;
-    const Eigen::Vector3d p(c.p_B[0], c.p_B[1], c.p_B[2]);
-    const Eigen::Vector3d f(c.f_B[0], c.f_B[1], c.f_B[2]);
-    for (int j = 1; j <= std::min(link, model::kJoints); ++j) {
-      const Eigen::Isometry3d& T = poses[static_cast<std::size_t>(j)];
-      tau[j - 1] += T.linear().col(2).cross(p - T.translation()).dot(f);
-    }
-  }
-  return tau;
-}
-
 log::PluginUse plugin_use(const char* role, const plugin::PluginInfo& info, const plugin::ParamSet& params) {
   const auto* d = info.descriptor;
   return {role, d->name, d->version, d->sdk_version ? d->sdk_version : "", d->build_info ? d->build_info : "",
@@ -400,7 +381,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
       ground_truth->update(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(state.q), contacts, row);
       if (ground_truth->forces_known()) {
         true_max_f_w = std::max(true_max_f_w, ground_truth->sample().f_hand_B.norm());
-        true_max_tau_k = std::max(true_max_tau_k, true_arm_torque(*ground_truth, contacts).norm());
+        true_max_tau_k = std::max(true_max_tau_k, truth::true_arm_torque(*ground_truth, contacts).norm());
       }
     }
     result.command.struct_size = sizeof(result.command);

@@ -187,4 +187,20 @@ void GroundTruth::update(const Eigen::Matrix<double, 6, 1>& q, std::span<const h
   row[log::col::gt_dist] = s.min_distance;
 }
 
+Eigen::Matrix<double, 6, 1> true_arm_torque(const GroundTruth& gt, std::span<const haptel_true_contact> contacts) {
+  Eigen::Matrix<double, 6, 1> tau = Eigen::Matrix<double, 6, 1>::Zero();
+  const auto& poses = gt.link_poses();
+  for (const auto& c : contacts) {
+    const int link = gt.link_index(std::string_view(c.link, strnlen(c.link, HAPTEL_NAME_LEN)));
+    if (link <= 0 || gt.channel_of(link) != Channel::Arm) continue;
+    const Eigen::Vector3d p(c.p_B[0], c.p_B[1], c.p_B[2]);
+    const Eigen::Vector3d f(c.f_B[0], c.f_B[1], c.f_B[2]);
+    for (int j = 1; j <= std::min(link, model::kJoints); ++j) {
+      const Eigen::Isometry3d& T = poses[static_cast<std::size_t>(j)];
+      tau[j - 1] += T.linear().col(2).cross(p - T.translation()).dot(f);
+    }
+  }
+  return tau;
+}
+
 }  // namespace haptel::truth

@@ -129,4 +129,10 @@ class GroundTruth {
   Eigen::Vector3d target_p_B_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
+// The joint torques the true arm contacts exert (what τ_k estimates), from the simulation's contacts at
+// the links' current poses (gt.update() must have run this cycle): for each contact on an arm link,
+// τ_j += (z_j × (p − o_j)) · f for the joints j proximal to that link (every joint turns about +z of its
+// child link, model-frames.md). Contacts on the hand side and unknown links are left out.
+Eigen::Matrix<double, 6, 1> true_arm_torque(const GroundTruth& gt, std::span<const haptel_true_contact> contacts);
+
 }  // namespace haptel::truth
