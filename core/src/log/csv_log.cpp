@@ -1,5 +1,6 @@
 #include "log/csv_log.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
@@ -55,8 +56,10 @@ void CsvLog::format_row(const LogRow& row, std::string& out) {
     const double v = row[i];
     if (std::isnan(v)) continue;
     // %.9g: enough digits for sub-micro resolution of every logged quantity, and deterministic.
-    const int n = std::snprintf(cell, sizeof(cell), "%.9g", v == 0.0 ? 0.0 : v);
-    out.append(cell, static_cast<std::size_t>(n));
+    // std::to_chars with a precision prints exactly what printf's %.9g does, several times faster
+    // (glibc's printf formats doubles with multi-precision arithmetic).
+    const auto r = std::to_chars(cell, cell + sizeof(cell), v == 0.0 ? 0.0 : v, std::chars_format::general, 9);
+    out.append(cell, static_cast<std::size_t>(r.ptr - cell));
   }
   out += '\n';
 }
