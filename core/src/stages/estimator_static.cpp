@@ -80,7 +80,9 @@ void StaticEstimator::capture_bias(const Vector6& w_S, const Matrix3d& R_B_S) {
 void StaticEstimator::estimate_hand(const EstimatorInput& in, ContactEstimate& out) const {
   out.tau = torques_from_currents(in.current_A, config_.k_tau);
   const Matrix3d R_B_S = in.T_B_S.linear();
-  out.w_w_S = in.w_S - hand_gravity_wrench(R_B_S, config_.hand_mass, config_.r_H_S, config_.g_B) - bias_S_;
+  // With hand_inertia, the hand's weight and its inertial load: the sensor carries m_H (g − a_cog).
+  const Vector3d g_eff_B = config_.hand_inertia ? Vector3d(config_.g_B - in.a_cog_B) : config_.g_B;
+  out.w_w_S = in.w_S - hand_gravity_wrench(R_B_S, config_.hand_mass, config_.r_H_S, g_eff_B) - bias_S_;
   out.w_w_E = transform_wrench(in.T_B_E.inverse(Eigen::Isometry) * in.T_B_S, out.w_w_S);
   // Eq. 11 with w_w in B, still about S's origin, where J_B_S is taken.
   out.tau_e = in.J_B_S.transpose() * rotate_wrench(R_B_S, out.w_w_S);

@@ -57,6 +57,9 @@ struct StaticEstimatorConfig {
   ArmWrenchMap arm_wrench_map = ArmWrenchMap::Consistent;
   double pinv_damping = 1e-4;                 // μ of the damped pseudo-inverse (Eq. 13, consistent)
   double link_force_damping = 2.5e-3;         // m², μ of contact_link: levers under ~5 cm are not trusted
+  // Eq. 8 beyond gravity (ours; the paper compensates the weight only): the load the hand's own inertia
+  // puts on the sensor, −m_H a_cog, is taken out too, so a sudden stop does not read as a hand contact.
+  bool hand_inertia = false;
   Vector6 isolation_threshold = (Vector6() << 2.0, 2.0, 2.0, 0.5, 0.5, 0.5).finished();  // N·m
 };
 
@@ -71,6 +74,7 @@ struct EstimatorInput {
   Matrix6 J_B_E = Matrix6::Zero();      // geometric Jacobian of E's origin, in B, linear rows first
   Matrix6 J_B_S = Matrix6::Zero();      // same for S's origin
   Vector6 g = Vector6::Zero();          // g(q), N·m: torques that hold the arm still
+  Vector3d a_cog_B = Vector3d::Zero();  // m/s², the hand CoG's linear acceleration (hand_inertia)
   // Per joint i, a point on the link joint i moves (its centre of mass), in B (contact_link map).
   std::array<Vector3d, 6> c_link_B{};
 };

@@ -66,7 +66,7 @@ const Vector6& MomentumObserver::update(const Vector6& p, const Vector6& tau, co
   r_ = (k / (1.0 + k * dt)) * (p - p0_ - integral_ - a_step * dt);
   integral_ += (a_step + r_) * dt;
   const double alpha = k * dt / (1.0 + k * dt);
-  band_ = (1.0 - alpha) * band_ + (have_prev_ ? Vector6(0.5 * alpha * (a - a_prev_).cwiseAbs()) : Vector6::Zero());
+  band_ = (1.0 - alpha) * band_ + (have_prev_ ? Vector6(alpha * (a - a_prev_).cwiseAbs()) : Vector6::Zero());
   a_prev_ = a;
   have_prev_ = true;
   return r_;

@@ -51,9 +51,10 @@ class MomentumObserver {
                         const Vector6& F, double dt);
   const Vector6& residual() const { return r_; }
   // Bound of r's error from sampling: τ is known only at the samples, so when it changes by Δ within a
-  // period (a sudden stop's braking torque) the trapezoidal integral can be off by up to |Δ| dt / 2,
-  // which puts up to α |Δ| / 2 into r (α = K dt / (1 + K dt)), decaying with r's own pole. Per joint,
-  // N·m; the pipeline treats |τ_k| below it as unknown, not as contact.
+  // period (a sudden stop's braking torque) the trapezoidal integral can be off by |Δ| dt / 2 for a step,
+  // and by up to |Δ| dt for a pulse shorter than two periods seen at one sample; that puts up to α |Δ|
+  // into r (α = K dt / (1 + K dt)), decaying with r's own pole. Per joint, N·m; the pipeline treats
+  // |τ_k| below it as unknown, not as contact.
   const Vector6& sampling_uncertainty() const { return band_; }
   // x passed through the residual's own first-order lag (the same discrete pole): r answers a step of
   // the external torque over ~1/K_O, while τ_e from the wrist sensor steps at once, so subtracting the

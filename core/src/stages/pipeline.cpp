@@ -137,6 +137,7 @@ struct Pipeline::Impl {
     clutch = Clutch{};
     g_r = std::isfinite(s.g_r_measured) ? std::clamp(s.g_r_measured, 0.0, 1.0) : 0.0;
     bias_requested = false;
+    have_v_cog = false;
     started = true;
   }
 
@@ -145,6 +146,8 @@ struct Pipeline::Impl {
   std::array<std::size_t, kJoints> link_of_joint{};
   std::array<Vector3d, kJoints> cog_of_joint{};
   mutable std::vector<Isometry3d> link_poses;
+  Vector3d v_cog_prev = Vector3d::Zero();  // hand_inertia: the hand CoG's velocity last cycle
+  bool have_v_cog = false;
   PipelineConfig cfg;
   StaticEstimator estimator;
   MomentumObserver observer;
@@ -216,6 +219,16 @@ void Pipeline::cycle(const haptel_robot_state& s, const haptel_hand_sample& hand
 
   if (!m.started) m.start(s);
   m.kinematics(in.q, in);
+  if (m.cfg.estimation.hand_inertia) {
+    // The CoG's velocity from this cycle's Jacobian, its acceleration by a backward difference (q̈ is
+    // not measured; over 8 ms the difference is the period's mean acceleration).
+    const Vector3d r_B = in.T_B_S.linear() * m.cfg.estimation.r_H_S;
+    const Vector3d w = in.J_B_S.bottomRows<3>() * in.qd;
+    const Vector3d v_cog = in.J_B_S.topRows<3>() * in.qd + w.cross(r_B);
+    in.a_cog_B = m.have_v_cog && dt > 0.0 ? Vector3d((v_cog - m.v_cog_prev) / dt) : Vector3d::Zero();
+    m.v_cog_prev = v_cog;
+    m.have_v_cog = in.qd.allFinite();
+  }
   if (m.bias_requested) {
     m.estimator.capture_bias(in.w_S, in.T_B_S.linear());
     m.bias_requested = false;

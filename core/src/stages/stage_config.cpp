@@ -77,6 +77,7 @@ PipelineConfig read_pipeline_config(const config::Values& v) {
   c.estimation.friction_L = positive_list<6>(v, "estimation.friction_L", true);
   c.estimation.friction_slope = positive(v, "estimation.friction_slope");
   c.estimation.friction_viscous = positive_list<6>(v, "estimation.friction_viscous", true);
+  c.estimation.hand_inertia = v.boolean("estimation.hand_inertia");
   const std::string& map = v.string("estimation.arm_wrench_map");
   if (map == "consistent") c.estimation.arm_wrench_map = ArmWrenchMap::Consistent;
   else if (map == "paper_literal") c.estimation.arm_wrench_map = ArmWrenchMap::PaperLiteral;

@@ -258,3 +258,30 @@ TEST(EstimatorContactLink, StaysSilentWhileNoJointIsAboveItsIsolationThreshold) 
   EXPECT_EQ(out.isolation, 0);
   EXPECT_EQ(out.w_k_E.norm(), 0.0);
 }
+
+TEST(EstimatorStatic, HandInertiaCompensationRemovesTheLoadOfAnAcceleratingHand) {
+  // Newton for the hand: the sensor holds it with m (a − g), so the hand loads the sensor with
+  // m (g − a) at its CoG — by hand, in B, then rotated into S like hand_only_reading.
+  StaticEstimatorConfig cfg;
+  cfg.r_H_S = Vector3d(0.01, -0.02, 0.07);
+  Isometry3d T_B_S = Isometry3d::Identity();
+  T_B_S.linear() = Eigen::AngleAxisd(0.7, Vector3d(1, 2, 0.5).normalized()).toRotationMatrix();
+  T_B_S.translation() = Vector3d(0.4, 0.1, 0.5);
+  const Vector3d a_B(3.0, -1.0, -5.0);  // a hard stop's deceleration
+  const Vector3d f_B = cfg.hand_mass * (kGravity - a_B);
+  const Vector3d n_B = (T_B_S.linear() * cfg.r_H_S).cross(f_B);
+  EstimatorInput in;
+  in.T_B_S = T_B_S;
+  in.T_B_E = T_B_S;
+  in.J_B_S = in.J_B_E = Matrix6::Identity();
+  in.w_S << T_B_S.linear().transpose() * f_B, T_B_S.linear().transpose() * n_B;
+  in.a_cog_B = a_B;
+  ContactEstimate out;
+  cfg.hand_inertia = true;
+  StaticEstimator(cfg).estimate_hand(in, out);
+  EXPECT_LT(out.w_w_S.norm(), 1e-12) << out.w_w_S.transpose();
+  // The paper's Eq. 8 (weight only) reads the inertial load as a contact of −m a on the hand.
+  cfg.hand_inertia = false;
+  StaticEstimator(cfg).estimate_hand(in, out);
+  EXPECT_LT((T_B_S.linear() * out.w_w_S.head<3>() - (-cfg.hand_mass * a_B)).norm(), 1e-12);
+}

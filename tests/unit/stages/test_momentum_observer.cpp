@@ -3,6 +3,7 @@
 // motion with accelerations, where the static estimator (Eq. 10) shows spurious torques.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "stage_test_util.hpp"
@@ -61,7 +62,7 @@ TEST(MomentumObserver, LagMatchesTheResidualSoAHandContactNeverReachesTheArm) {
 TEST(MomentumObserver, SamplingUncertaintyBoundsTheResidualErrorOfATorqueStepBetweenSamples) {
   // The true motor torque steps by Δ = 40 N·m a fraction s of the way through one period; the samples
   // show only the jump. r's error (against the exact momentum, at rest otherwise) must stay within the
-  // bound α |Δ| / 2 and the bound must decay by (1 − α) per period, α = K dt / (1 + K dt).
+  // bound α |Δ| and the bound must decay by (1 − α) per period, α = K dt / (1 + K dt).
   const double K = 50.0, dt = 0.008, alpha = K * dt / (1.0 + K * dt);
   for (double s : {0.1, 0.5, 0.9}) {
     MomentumObserver dut(MomentumObserverConfig{K});
@@ -80,8 +81,27 @@ TEST(MomentumObserver, SamplingUncertaintyBoundsTheResidualErrorOfATorqueStepBet
       const double band = dut.sampling_uncertainty()[1];
       EXPECT_LE(std::abs(r[1]), band + 1e-9) << "s = " << s << ", k = " << k;
       if (k >= 3) {
-        EXPECT_NEAR(band, std::pow(1.0 - alpha, k - 3) * 0.5 * alpha * 40.0, 1e-9) << "k = " << k;
+        EXPECT_NEAR(band, std::pow(1.0 - alpha, k - 3) * alpha * 40.0, 1e-9) << "k = " << k;
       }
+    }
+  }
+}
+
+TEST(MomentumObserver, SamplingUncertaintyAlsoBoundsAPulseSeenAtASingleSample) {
+  // A 40 N·m pulse of width w centred on sample 5 (seen there only): the trapezoid counts 40 · dt where
+  // the truth is 40 · w, the largest error a single sample can hide.
+  const double K = 50.0, dt = 0.008;
+  for (double w : {0.002, 0.006, 0.012}) {
+    MomentumObserver dut(MomentumObserverConfig{K});
+    dut.reset(Vector6::Zero());
+    double p = 0.0;
+    for (int k = 1; k <= 12; ++k) {
+      // Momentum gained in period (k−1, k]: the part of the pulse [5dt − w/2, 5dt + w/2] inside it.
+      const double lo = std::max((k - 1) * dt, 5 * dt - w / 2), hi = std::min(k * dt, 5 * dt + w / 2);
+      if (hi > lo) p += 40.0 * (hi - lo);
+      const Vector6 tau = k == 5 ? v6(0, 40, 0, 0, 0, 0) : Vector6::Zero();
+      const Vector6& r = dut.update(v6(0, p, 0, 0, 0, 0), tau, Vector6::Zero(), Vector6::Zero(), Vector6::Zero(), dt);
+      EXPECT_LE(std::abs(r[1]), dut.sampling_uncertainty()[1] + 1e-9) << "w = " << w << ", k = " << k;
     }
   }
 }
