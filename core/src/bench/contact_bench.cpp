@@ -71,10 +71,12 @@ config::Values estimator_values(const std::string& name) {
   } else if (name == "momentum_observer") {
     // Ours, beyond the paper: the observer, the force at the isolated link (not its end-effector
     // equivalent), and isolation thresholds at ~4x the calibrated joint model's residual RMS (about
-    // 0.35 N·m on joints 1-3, 0.1 N·m on 4-6 once filtered) instead of the uncalibrated 2 / 0.5 N·m.
+    // 0.35 N·m on joints 1-3, 0.1 N·m on 4-6 once filtered) instead of the uncalibrated 2 / 0.5 N·m, and
+    // Eq. 8 compensating the hand's inertia as well as its weight.
     v.set("estimation.estimator", "momentum_observer");
     v.set("estimation.arm_wrench_map", "contact_link");
     v.set("estimation.isolation_threshold", "1.5,1.5,1.5,0.4,0.4,0.4");
+    v.set("estimation.hand_inertia", "true");
   } else {
     std::string list;
     for (const auto& n : estimator_names()) list += (list.empty() ? "" : ", ") + n;
