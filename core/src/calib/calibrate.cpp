@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -62,11 +63,17 @@ CalibrationResult calibrate(plugin::BackendInstance& backend, double period_s, c
   CalibrationResult result;
   const Clearance clearance = planned_clearance(truth, motion, 0.02);
   result.min_clearance_m = clearance.distance_m;
-  if (clearance.distance_m < options.clearance_m)
-    throw CalibrationError("calibration: the planned motion brings link '" + clearance.link + "' within " +
-                           std::to_string(clearance.distance_m * 100.0) + " cm of '" + clearance.object + "' at t = " +
-                           std::to_string(clearance.t_s) + " s (need " + std::to_string(options.clearance_m * 100.0) +
-                           " cm): change --home/--amplitude or clear the workspace; nothing moved");
+  if (clearance.distance_m < options.clearance_m) {
+    char what[96];
+    if (clearance.distance_m < 0.0)
+      std::snprintf(what, sizeof what, "%.1f cm into", -clearance.distance_m * 100.0);
+    else
+      std::snprintf(what, sizeof what, "within %.1f cm of", clearance.distance_m * 100.0);
+    char when[96];
+    std::snprintf(when, sizeof when, " at t = %.2f s (need %.1f cm clearance)", clearance.t_s, options.clearance_m * 100.0);
+    throw CalibrationError("calibration: the planned motion would bring link '" + clearance.link + "' " + what + " '" +
+                           clearance.object + "'" + when + ": change --home/--amplitude or clear the workspace; nothing moved");
+  }
 
   std::vector<CalibrationSample> samples;
   samples.reserve(static_cast<std::size_t>(motion.end_s() / period_s) + 16);

@@ -13,6 +13,8 @@
 #include "calib/calibrate_trial.hpp"
 #include "calib/excitation.hpp"
 #include "calib/joint_fit.hpp"
+#include "truth/geometry_sources.hpp"
+#include "truth/ground_truth.hpp"
 
 using namespace haptel::calib;
 using haptel::model::Frame;
@@ -179,4 +181,32 @@ TEST(CalibrationFile, RoundTripsAndNamesTheLineOfABadKey) {
   EXPECT_THROW((void)calibration_overrides_from_file(bad), CalibrationError);
   EXPECT_THROW((void)calibration_overrides_from_file((dir / "missing.yaml").string()), CalibrationError);
   std::filesystem::remove_all(dir);
+}
+
+TEST(CalibrationClearance, PlannedMotionIsCheckedAgainstTheSceneAndTheOffenderNamed) {
+  const RobotModel model = ur5_with_hand();
+  const auto robot = haptel::truth::robot_shapes_from_urdf(HAPTEL_UR5_URDF, model.link_names());
+  const auto table = haptel::truth::scene_shapes_from_file("");  // the default scene: the table alone
+  const Excitation motion(ExcitationSettings{}, ExcitationSettings{}.home);
+  {
+    haptel::truth::GroundTruth truth(model, robot, table, haptel::truth::read_truth_config(haptel::truth::default_truth_values()));
+    const Clearance c = planned_clearance(truth, motion, 0.02);
+    // The upright upper arm stands 2.9 cm above its table; everything else is further away.
+    EXPECT_GT(c.distance_m, 0.02);
+    EXPECT_LT(c.distance_m, 0.05);
+    EXPECT_EQ(c.object, "table");
+  }
+  // A box where the hand is at home: the plan must run into it.
+  auto scene = table;
+  haptel::truth::SceneShape box;
+  box.name = "box_in_the_way";
+  box.primitive.kind = haptel::truth::Primitive::Box;
+  box.primitive.size = Eigen::Vector3d(0.1, 0.1, 0.1);
+  box.T_B_O.translation() = model.pose(Frame::Tip, ExcitationSettings{}.home).translation();
+  scene.push_back(box);
+  haptel::truth::GroundTruth truth(model, robot, scene, haptel::truth::read_truth_config(haptel::truth::default_truth_values()));
+  const Clearance c = planned_clearance(truth, motion, 0.02);
+  EXPECT_LT(c.distance_m, 0.0);
+  EXPECT_EQ(c.object, "box_in_the_way");
+  EXPECT_FALSE(c.link.empty());
 }
