@@ -136,6 +136,22 @@ extern "C" void bench_host_log(void* ctx, int32_t level, const char*, const char
 }
 extern "C" int64_t bench_host_now(void*) { return 0; }
 
+// The host a benchmark's backend instance gets: quiet logging into `ctx`, no output folder, stepped as
+// fast as it goes. `urdf` and `scene` must outlive the instance (the host keeps their c_str()).
+haptel_host bench_host(HostContext& ctx, const std::string& urdf, const std::string& scene, uint64_t seed) {
+  haptel_host host{};
+  host.struct_size = sizeof host;
+  host.ctx = &ctx;
+  host.log = bench_host_log;
+  host.now_ns = bench_host_now;
+  host.urdf_path = urdf.c_str();
+  host.scene_path = scene.c_str();
+  host.out_dir = "";
+  host.seed = seed;
+  host.realtime = 0;
+  return host;
+}
+
 struct Shared {
   Shared(const ContactBenchOptions& o, const plugin::PluginInfo& b) : opt(o), backend(b) {}
   const ContactBenchOptions& opt;
@@ -217,16 +233,7 @@ class Worker {
     truth.set_forces_known(true);
 
     HostContext host_ctx;
-    haptel_host host{};
-    host.struct_size = sizeof host;
-    host.ctx = &host_ctx;
-    host.log = bench_host_log;
-    host.now_ns = bench_host_now;
-    host.urdf_path = s_.urdf.c_str();
-    host.scene_path = scene_path.c_str();
-    host.out_dir = "";
-    host.seed = plan.backend_seed();
-    host.realtime = 0;
+    const haptel_host host = bench_host(host_ctx, s_.urdf, scene_path, plan.backend_seed());
     plugin::ParamSet params(s_.backend_kv);
     plugin::BackendInstance backend(s_.backend, &host, params);
     haptel_backend_info info{};
@@ -440,16 +447,8 @@ std::vector<std::pair<std::string, std::string>> sweep_calibration(const Contact
   truth::GroundTruth truth(model, truth::robot_shapes_from_urdf(o.urdf_path, model.link_names()), truth::scene_shapes_from_file(""),
                            truth::read_truth_config(truth::default_truth_values()));
   HostContext host_ctx;
-  haptel_host host{};
-  host.struct_size = sizeof host;
-  host.ctx = &host_ctx;
-  host.log = bench_host_log;
-  host.now_ns = bench_host_now;
-  host.urdf_path = o.urdf_path.c_str();
-  host.scene_path = "";
-  host.out_dir = "";
-  host.seed = o.seed ^ 0x63616c6962ULL;  // "calib": not any episode's seed
-  host.realtime = 0;
+  const std::string bare_table;  // the default scene: the table alone
+  const haptel_host host = bench_host(host_ctx, o.urdf_path, bare_table, o.seed ^ 0x63616c6962ULL);  // "calib": no episode's seed
   plugin::ParamSet params(kv);
   plugin::BackendInstance backend(info, &host, params);
   haptel_backend_info binfo{};
