@@ -128,14 +128,20 @@ class Sweep {
   Eigen::Vector3d p0_ = Eigen::Vector3d::Zero();
 };
 
-SimBenchResult backend_mode(const SimBenchOptions& o, const std::string& scene, const std::string& urdf) {
+// A result whose backend figures start at zero: both modes add up the profiles of several worlds/trials.
+SimBenchResult accumulating_result(const char* mode, const std::string& scene, const SimBenchOptions& o) {
   SimBenchResult r;
-  r.mode = "backend";
+  r.mode = mode;
   r.scene = scene;
   r.camera = o.camera;
   r.physics_steps = 0;
   r.physics_s = r.camera_render_s = r.camera_video_s = r.backend_other_s = 0;
   r.camera_frames = 0;
+  return r;
+}
+
+SimBenchResult backend_mode(const SimBenchOptions& o, const std::string& scene, const std::string& urdf) {
+  SimBenchResult r = accumulating_result("backend", scene, o);
   const plugin::Registry registry;
   const plugin::PluginInfo& info = registry.require(o.backend, HAPTEL_KIND_BACKEND);
   std::vector<std::pair<std::string, std::string>> kv;
@@ -242,13 +248,7 @@ constexpr const char* kRuntimeRecording = "recordings/sweep_loop.csv";
 
 SimBenchResult runtime_mode(const SimBenchOptions& o, const std::string& scene) {
   using Sec = std::chrono::duration<double>;
-  SimBenchResult r;
-  r.mode = "runtime";
-  r.scene = scene;
-  r.camera = o.camera;
-  r.physics_steps = 0;
-  r.physics_s = r.camera_render_s = r.camera_video_s = r.backend_other_s = 0;
-  r.camera_frames = 0;
+  SimBenchResult r = accumulating_result("runtime", scene, o);
   r.motion = o.config.empty() ? std::string(kRuntimeRecording) + " looped (the default config otherwise)" : "the trial config's own input";
   double backend_wall = 0;
   // One trial covering the simulated time; should it still end early (success, a stop), the next one
