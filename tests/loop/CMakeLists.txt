@@ -23,3 +23,6 @@ target_compile_definitions(loop_alloc_test PRIVATE
 haptel_add_test(haptic_lane_test SOURCES haptic_lane_test.cpp LIBRARIES haptel_loop)
 add_dependencies(haptic_lane_test loopfix_capture_haptic)
 target_compile_definitions(haptic_lane_test PRIVATE HAPTEL_LOOP_FIXTURE_DIR="${loop_fixture_dir}")
+haptel_add_test(truth_worker_test SOURCES truth_worker_test.cpp LIBRARIES haptel_loop)
+target_compile_definitions(truth_worker_test PRIVATE
+  HAPTEL_UR5_URDF="${PROJECT_SOURCE_DIR}/assets/urdf/ur5.urdf" HAPTEL_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -14,6 +14,8 @@
 
 #include "log/log_row.hpp"
 #include "loop/runtime.hpp"
+#include "model/robot_model.hpp"
+#include "truth/ground_truth.hpp"
 
 namespace fs = std::filesystem;
 using namespace haptel;
@@ -88,6 +90,39 @@ TEST_F(Loop, RunsAFixedNumberOfCyclesAndLogsEachOne) {
   ss << js.rdbuf();
   EXPECT_NE(ss.str().find("\"cycles\": 250"), std::string::npos);
   EXPECT_NE(ss.str().find("\"name\": \"fake\""), std::string::npos);
+}
+
+// The ground truth runs on a worker thread one step behind the loop; every observed row must still hold
+// the ground truth of its own cycle's joint angles (the arm moves, so the distance to the table changes
+// every cycle and a row paired with a neighbour's truth would differ).
+TEST_F(Loop, EachRowHoldsTheGroundTruthOfItsOwnCycle) {
+  model::ModelSpec spec;
+  spec.urdf_path = HAPTEL_URDF;
+  const model::RobotModel model(spec);
+  config::Values truth_values = truth::default_truth_values();
+  // Distances unsaturated, and only the links that move with the hand's descent.
+  truth_values.set("truth.distance_cutoff", "2.0");
+  truth_values.set("truth.ignore_links", "base_link,shoulder_link,upper_arm_link");
+  truth::GroundTruth direct(model, HAPTEL_URDF, "", truth_values);
+  direct.set_forces_known(true);  // the fake backend reports true contacts (none)
+  log::TrialSummary s;
+  std::string error;
+  int compared = 0;
+  double dist_first = 0, dist_last = 0;
+  const auto check = [&](const loop::CycleView& v) {
+    log::LogRow want;
+    want.clear();
+    direct.update(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(v.state.q), {}, want);
+    for (int c = log::col::gt_arm; c <= log::col::gt_dist; ++c)
+      if (!std::isnan(want[c]) || !std::isnan(v.row[c])) {
+        EXPECT_EQ(v.row[c], want[c]) << "cycle " << v.cycle << " column " << c;
+      }
+    if (compared++ == 0) dist_first = want[log::col::gt_dist];
+    dist_last = want[log::col::gt_dist];
+  };
+  ASSERT_EQ(run(config("", "  velocity_H: [0, 0, 0.1]\n", "truth:\n  distance_cutoff: 2.0\n  ignore_links: base_link,shoulder_link,upper_arm_link\n"), 200, s, error, check), 0) << error;
+  EXPECT_EQ(compared, 200);
+  EXPECT_GT(std::abs(dist_last - dist_first), 0.05) << "the arm must move relative to the table";
 }
 
 TEST_F(Loop, BackendFaultStopsTheRobotAndStillWritesTheSummary) {

@@ -1,7 +1,9 @@
 #include "loop/runtime.hpp"
 
+#include <array>
 #include <csignal>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include "loop/cycle_stats.hpp"
 #include "loop/haptic_lane.hpp"
 #include "loop/terminal_clutch.hpp"
+#include "loop/truth_worker.hpp"
 #include "model/robot_model.hpp"
 #include "plugin/instances.hpp"
 #include "plugin/loader.hpp"
@@ -55,6 +58,8 @@ std::string asset_dir() {
 std::string default_config_path() { return (fs::path(asset_dir()) / "configs" / "default.yaml").string(); }
 
 namespace {
+
+constexpr std::size_t kMaxTrueContacts = 128;  // backend contact points per cycle the ground truth takes
 
 // The host services handed to every plug-in. Messages go to stderr under a lock: plug-ins log rarely
 // (connection changes, errors), never per cycle.
@@ -183,6 +188,10 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   std::unique_ptr<model::RobotModel> model;
   std::unique_ptr<stages::Pipeline> pipeline;
   std::unique_ptr<truth::GroundTruth> ground_truth;  // issue 5; null when truth.enabled is false
+  // Two log rows: the loop fills one while the ground-truth worker finishes the previous cycle's. Declared
+  // before the worker, which may hold a pointer to one of them until it is destroyed.
+  std::array<log::LogRow, 2> rows;
+  std::unique_ptr<TruthWorker> truth_worker;
   std::unique_ptr<plugin::BackendInstance> backend;
   std::unique_ptr<log::CsvLog> csv;
   std::unique_ptr<plugin::InputInstance> input;
@@ -212,6 +221,8 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
       } catch (const truth::TruthError& e) {
         throw config::ConfigError(cfg.file + ": ground truth: " + e.what());
       }
+      // Started before the backend is configured, for the reason the log's writer thread is (below).
+      truth_worker = std::make_unique<TruthWorker>(*ground_truth, kMaxTrueContacts);
     }
 
     backend = std::make_unique<plugin::BackendInstance>(*backend_plugin.info, &host, backend_plugin.params);
@@ -309,8 +320,17 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   haptel_robot_state state = make_state();
   haptel_hand_sample hand{};
   stages::CycleResult result;
-  log::LogRow row;
-  std::vector<haptel_true_contact> true_contacts(128);  // issue 5: the backend's ground truth, preallocated
+  std::vector<haptel_true_contact> true_contacts(kMaxTrueContacts);  // issue 5: the backend's, preallocated
+  // A cycle whose log row waits for its ground truth: it is finished (logged, observed) once the next
+  // read_state() has returned, or after the loop.
+  struct Unfinished {
+    uint64_t cycle = 0;
+    double t_s = 0;
+    haptel_robot_state state{};
+    haptel_hand_sample hand{};
+    stages::CycleResult result;
+    log::LogRow* row = nullptr;
+  } unfinished;
   CycleStats stats;
   haptel_task_state task{};
   const bool has_task = backend->has_task();
@@ -325,6 +345,29 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   int64_t t0_ns = 0;
   auto next_wake = clock::now();
   uint64_t deadline_misses = 0;
+  std::string truth_error;  // what the ground truth threw; the loop then stops the robot
+  Eigen::Vector3d target_p_B = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+
+  const auto finish_cycle = [&]() -> bool {
+    if (unfinished.row == nullptr) return true;
+    log::LogRow& done_row = *unfinished.row;
+    unfinished.row = nullptr;
+    if (truth_worker) {
+      try {
+        const TruthWorker::Maxima m = truth_worker->collect();
+        true_max_f_w = std::max(true_max_f_w, m.f_w_norm);
+        true_max_tau_k = std::max(true_max_tau_k, m.tau_k_norm);
+      } catch (const std::exception& e) {
+        truth_error = std::string("ground truth: ") + e.what();
+        return false;
+      }
+    }
+    if (csv && static_cast<int64_t>(unfinished.cycle) % log_every == 0) csv->push(done_row);
+    if (options.on_cycle)
+      options.on_cycle(CycleView{unfinished.cycle, unfinished.t_s, unfinished.state, unfinished.hand,
+                                 unfinished.result, done_row});
+    return true;
+  };
 
   for (; cycle < max_cycles; ++cycle) {
     if (stop_requested().load()) {
@@ -335,6 +378,13 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     state = make_state();
     const haptel_status rs = backend->read_state(state);
     const auto compute_start = clock::now();
+    if (!finish_cycle()) {
+      backend->stop();
+      outcome = "fault";
+      detail = truth_error;
+      exit_code = kExitFault;
+      break;
+    }
     if (rs != HAPTEL_OK) {
       backend->stop();
       outcome = "fault";
@@ -369,21 +419,14 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     if (input->sample(t_ns, hand) != HAPTEL_OK) hand.tracking_valid = 0;  // the robot holds
     if (key_clutch && key_clutch->active()) hand.clutch = key_clutch->engaged() ? 1 : 0;
     if (cycle == 0) pipeline->start(state);
+    log::LogRow& row = rows[cycle & 1];
     row.clear();
     result = {};
     pipeline->cycle(state, hand, period_s, result, row);
-    // ---- ground truth (issue 5): an observer after the estimators; fills the gt_* columns ----
-    if (ground_truth) {
-      const uint32_t n_true = backend->has_true_contacts()
-                                  ? backend->true_contacts(true_contacts.data(), static_cast<uint32_t>(true_contacts.size()))
-                                  : 0;
-      const std::span<const haptel_true_contact> contacts(true_contacts.data(), n_true);
-      ground_truth->update(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(state.q), contacts, row);
-      if (ground_truth->forces_known()) {
-        true_max_f_w = std::max(true_max_f_w, ground_truth->sample().f_hand_B.norm());
-        true_max_tau_k = std::max(true_max_tau_k, truth::true_arm_torque(*ground_truth, contacts).norm());
-      }
-    }
+    // ---- ground truth (issue 5): the backend's true contacts of this state, taken before the command ----
+    const uint32_t n_true = truth_worker && backend->has_true_contacts()
+                                ? backend->true_contacts(true_contacts.data(), static_cast<uint32_t>(true_contacts.size()))
+                                : 0;
     result.command.struct_size = sizeof(result.command);
     result.command.t_ns = t_ns;
     if (!all_finite(result.command, info.n_joints)) {
@@ -400,14 +443,22 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     row[log::col::t] = t_s;
     row.put(log::col::fa_m, lane.last_sent(Channel::Forearm), 4);
     row.put(log::col::ua_m, lane.last_sent(Channel::UpperArm), 4);
-    if (csv && static_cast<int64_t>(cycle) % log_every == 0) csv->push(row);
 
     const double tau_k_norm = norm_of(row, log::col::tau_k, 6);
     const double f_w_norm = norm_of(row, log::col::ww, 3);
     if (std::isfinite(tau_k_norm)) max_tau_k = std::max(max_tau_k, tau_k_norm);
     if (std::isfinite(f_w_norm)) max_f_w = std::max(max_f_w, f_w_norm);
 
-    if (options.on_cycle) options.on_cycle(CycleView{cycle, t_s, state, hand, result, row});
+    // The row is complete but for the gt_* columns, which the worker fills while the loop goes on.
+    if (truth_worker)
+      truth_worker->post(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(state.q),
+                         std::span<const haptel_true_contact>(true_contacts.data(), n_true), target_p_B, row);
+    unfinished.cycle = cycle;
+    unfinished.t_s = t_s;
+    unfinished.state = state;
+    unfinished.hand = hand;
+    unfinished.result = result;
+    unfinished.row = &row;
     stats.add(std::chrono::duration<double, std::micro>(clock::now() - compute_start).count());
 
     if (ws != HAPTEL_OK) {
@@ -426,7 +477,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     }
     if (has_task && backend->task_state(task) == HAPTEL_OK && task.has_task) {
       task_known = true;
-      if (ground_truth) ground_truth->set_target_position(Eigen::Map<const Eigen::Vector3d>(task.object_p_B));  // issue 5
+      target_p_B = Eigen::Map<const Eigen::Vector3d>(task.object_p_B);  // issue 5: for the next cycle's truth
       if (task.object_held && task.object_height_m >= success_height) {
         if (held_since < 0) held_since = t_s;
         if (t_s - held_since >= success_hold && outcome != "success") {
@@ -452,6 +503,12 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     }
   }
 
+  if (!finish_cycle() && outcome != "fault") {
+    backend->stop();
+    outcome = "fault";
+    detail = truth_error;
+    exit_code = kExitFault;
+  }
   if (outcome.empty()) outcome = task_known ? "timeout" : "completed";
 
   // ---- shutdown: the robot first, then the displays, then the files
