@@ -207,7 +207,13 @@ Simulation::~Simulation() = default;
 
 void Simulation::build_world() {
   Impl& w = *impl_;
-  w.config = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet's default pools hold 4096 contact manifolds and 4096 collision algorithms, zeroed up front
+  // (~6 MB in the float64 build, a third of the set-up time). A scene of tens of bodies has at most a few
+  // hundred overlapping pairs; beyond the pool Bullet falls back to the heap.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 512;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 512;
+  w.config = std::make_unique<btDefaultCollisionConfiguration>(pools);
   w.dispatcher = std::make_unique<btCollisionDispatcher>(w.config.get());
   w.broadphase = std::make_unique<btDbvtBroadphase>();
   w.solver = std::make_unique<btMultiBodyConstraintSolver>();

@@ -29,7 +29,7 @@ CliRun haptel(const std::string& args, bool with_stderr = true) {
 }
 
 TEST(BenchSimCli, BackendModeReportsTheRealTimeFactorAndWhereTheTimeWent) {
-  const CliRun r = haptel("bench sim --scene scenes/hard_target_a.yaml --seconds 1 --json", false);
+  const CliRun r = haptel("bench sim --scene scenes/hard_target_a.yaml --seconds 1 --backend-only --json", false);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["mode"], "backend");
@@ -44,7 +44,7 @@ TEST(BenchSimCli, BackendModeReportsTheRealTimeFactorAndWhereTheTimeWent) {
 }
 
 TEST(BenchSimCli, CameraOnRendersTenFramesPerSimulatedSecond) {
-  const CliRun r = haptel("bench sim --scene scenes/validation_fig6.yaml --seconds 1 --camera on --json", false);
+  const CliRun r = haptel("bench sim --scene scenes/validation_fig6.yaml --seconds 1 --camera on --backend-only --json", false);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["camera"].get<bool>());
@@ -52,8 +52,10 @@ TEST(BenchSimCli, CameraOnRendersTenFramesPerSimulatedSecond) {
   EXPECT_GT(j["camera_render_s"].get<double>(), 0.0);
 }
 
-TEST(BenchSimCli, RuntimeModeTimesAWholeTrial) {
-  const CliRun r = haptel("bench sim --scene scenes/soft_target_b.yaml --seconds 0.5 --runtime --json", false);
+// The command line, nothing added: the whole runtime is timed, and a scene may be named as the
+// scenes folder lists it.
+TEST(BenchSimCli, TheDefaultModeTimesAWholeTrialOfASceneGivenByName) {
+  const CliRun r = haptel("bench sim --scene soft_target_b --seconds 0.5 --json", false);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["mode"], "runtime");
@@ -61,6 +63,8 @@ TEST(BenchSimCli, RuntimeModeTimesAWholeTrial) {
   EXPECT_NEAR(j["simulated_s"].get<double>(), 0.5, 0.01);
   EXPECT_EQ(j["physics_steps"].get<long long>(), std::llround(j["simulated_s"].get<double>() * 1000)) << "the backend stepped the whole trial at 1 kHz";
   EXPECT_GE(j["outside_backend_s"].get<double>(), 0.0);
+  EXPECT_NE(j["scene"].get<std::string>().find("scenes/soft_target_b.yaml"), std::string::npos) << j["scene"];
+  EXPECT_EQ(haptel("bench sim --scene soft_target_b --backend-only --runtime").code, 2) << "two modes at once";
 }
 
 // The runtime mode's steady state: one trial of the looped sweep recording, which reaches the hard

@@ -37,11 +37,17 @@ extern "C" void sim_bench_log(void* ctx, int32_t /*level*/, const char* /*plugin
 
 extern "C" int64_t sim_bench_now(void*) { return 0; }
 
+// A scene by path, or by name as the scenes folder lists it ("soft_target_a" = scenes/soft_target_a.yaml).
 std::string resolve(const std::string& path, const std::string& assets) {
   std::error_code ec;
-  if (fs::exists(path, ec)) return fs::absolute(path, ec).string();
-  if (!fs::path(path).is_absolute() && fs::exists(fs::path(assets) / path, ec)) return (fs::path(assets) / path).string();
-  if (!fs::path(path).is_absolute() && fs::exists(fs::path(assets) / "scenes" / path, ec)) return (fs::path(assets) / "scenes" / path).string();
+  std::vector<fs::path> candidates{path};
+  if (fs::path(path).extension().empty()) candidates.emplace_back(path + ".yaml");
+  for (const fs::path& p : candidates) {
+    if (fs::exists(p, ec)) return fs::absolute(p, ec).string();
+    if (p.is_absolute()) continue;
+    if (fs::exists(fs::path(assets) / p, ec)) return (fs::path(assets) / p).string();
+    if (fs::exists(fs::path(assets) / "scenes" / p, ec)) return (fs::path(assets) / "scenes" / p).string();
+  }
   throw std::runtime_error("scene '" + path + "' not found (looked in the working folder, " + assets + " and " + assets + "/scenes)");
 }
 

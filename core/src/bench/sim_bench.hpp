@@ -25,7 +25,7 @@ struct SimBenchOptions {
   std::string scene;           // scene YAML (absolute, relative to the working folder, or to the assets)
   double seconds = 20.0;       // simulated time
   bool camera = false;         // render the wrist camera (and encode its video)
-  bool runtime = false;        // whole-runtime mode
+  bool runtime = true;         // whole-runtime mode (the figure); false = the backend alone
   std::string config;          // runtime mode: trial config ("" = the default config)
   std::string urdf;            // "" = the shipped assets/urdf/ur5.urdf
   std::string backend = "bullet";
