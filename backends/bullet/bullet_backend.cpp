@@ -94,6 +94,7 @@ class BulletBackend final : public sdk::Backend {
   haptel_status activate() override {
     if (!sim_) return fail(HAPTEL_E_STATE, "activate: configure first");
     if (stopped_) return fail(HAPTEL_E_STATE, "activate: the robot was stopped; a stopped simulation stays stopped");
+    if (camera_settings_ && !camera_) camera_ = std::make_unique<AsyncCamera>(*camera_settings_, camera_max_drawables_);
     active_ = true;
     servo_->hold_at(current_q());
     servo_->command(ArmServo::Mode::Hold, {});
@@ -294,7 +295,11 @@ class BulletBackend final : public sdk::Backend {
       }
       drawables_.reserve(128);
       sim_->drawables(drawables_);
-      camera_ = std::make_unique<AsyncCamera>(cs, 2 * drawables_.size() + 16);
+      // The camera's thread starts at activation: it begins by loading the camera module (OpenCV's
+      // ~240 libraries), which holds the dynamic loader's lock for ~0.25 s, and every thread the host's
+      // other plug-ins create while they start (after this configure) would wait for it.
+      camera_settings_ = cs;
+      camera_max_drawables_ = 2 * drawables_.size() + 16;
       frame_every_ = std::max<int64_t>(1, std::llround(1e9 / cfg_.camera_rate_hz));
     }
     host_.info("world built: " + std::to_string(sim_->spec().bodies.size()) + " robot bodies, " +
@@ -448,6 +453,8 @@ class BulletBackend final : public sdk::Backend {
   std::vector<Aggregate> agg_;
   std::size_t n_agg_ = 0;
   // Camera.
+  std::optional<CameraSettings> camera_settings_;  // set when the camera is on; its thread starts at activate()
+  std::size_t camera_max_drawables_ = 0;
   std::unique_ptr<AsyncCamera> camera_;
   int camera_body_ = -1;
   Eigen::Isometry3d T_L_cam_ = Eigen::Isometry3d::Identity();

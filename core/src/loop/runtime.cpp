@@ -294,17 +294,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   const bool stop_on_success = values.boolean("run.stop_on_success");
   summary.period_s = period_s;
 
-  // ---- activation
-  try {
-    backend->activate();
-  } catch (const plugin::PluginError& e) {
-    backend->stop();
-    error = e.what();
-    return kExitFault;
-  }
-  say("running " + cfg.file + " (" + mode + ", " + std::to_string(duration_s) + " s, period " +
-      std::to_string(period_s * 1e3) + " ms)");
-
+  // Before activation: its reader thread must not be created while a backend module loads (see above).
   std::unique_ptr<TerminalClutch> key_clutch;
   if (key_clutch_wanted) {
     key_clutch = std::make_unique<TerminalClutch>(
@@ -316,6 +306,17 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     else
       say("clutch: stdin is not a terminal, using the input device's clutch");
   }
+
+  // ---- activation
+  try {
+    backend->activate();
+  } catch (const plugin::PluginError& e) {
+    backend->stop();
+    error = e.what();
+    return kExitFault;
+  }
+  say("running " + cfg.file + " (" + mode + ", " + std::to_string(duration_s) + " s, period " +
+      std::to_string(period_s * 1e3) + " ms)");
 
   haptel_robot_state state = make_state();
   haptel_hand_sample hand{};
