@@ -50,6 +50,9 @@ const Vector6& MomentumObserver::lag(const Vector6& x, double dt) {
   const double alpha = k * dt / (1.0 + k * dt);
   const Vector6 u = have_lag_prev_ ? Vector6(0.5 * (x + lag_prev_)) : x;
   lagged_ += alpha * (u - lagged_);
+  // x is sampled like τ: what it does between two samples (the hand's inertial pulse in a sudden stop)
+  // reaches r through the momentum but not through these samples, with the same bound α |Δx|.
+  if (have_lag_prev_) band_ += alpha * (x - lag_prev_).cwiseAbs();
   lag_prev_ = x;
   have_lag_prev_ = true;
   return lagged_;

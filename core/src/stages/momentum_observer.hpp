@@ -59,7 +59,9 @@ class MomentumObserver {
   // x passed through the residual's own first-order lag (the same discrete pole): r answers a step of
   // the external torque over ~1/K_O, while τ_e from the wrist sensor steps at once, so subtracting the
   // raw τ_e from r would turn every hand contact's onset into a transient on the arm (τ_k = r − τ_e).
-  // τ_k = r − lag(τ_e) keeps a pure hand contact off the arm channel during the transient too.
+  // τ_k = r − lag(τ_e) keeps a pure hand contact off the arm channel during the transient too. Call it
+  // after update() in each sample: x's own sampling error (α |Δx|) joins sampling_uncertainty(), for r
+  // integrates the continuous x while the lag sees its samples.
   const Vector6& lag(const Vector6& x, double dt);
 
  private:

@@ -106,6 +106,31 @@ TEST(MomentumObserver, SamplingUncertaintyAlsoBoundsAPulseSeenAtASingleSample) {
   }
 }
 
+TEST(MomentumObserver, SamplingUncertaintyAlsoBoundsTheSensedTorqueItsLagSees) {
+  // The robot holds still (τ = g, so the model explains nothing) while the hand's load on joint 2 pulses
+  // by 40 N·m for w around sample 5: the momentum gains the whole impulse, the wrist sensor's samples
+  // show the pulse at sample 5 only. τ_k = r − lag(τ_S) is then pure sampling error, which the band
+  // must cover; the model term contributes nothing to it here. (A pulse that no sample sees is beyond
+  // any bound built from samples, for τ_S as for τ.)
+  const double K = 50.0, dt = 0.008;
+  const Vector6 g = v6(0, 40, 15, 2, 0.5, 0);
+  for (double w : {0.002, 0.006, 0.012}) {
+    MomentumObserver dut(MomentumObserverConfig{K});
+    dut.reset(Vector6::Zero());
+    double p = 0.0, worst = 0.0;
+    for (int k = 1; k <= 14; ++k) {
+      const double lo = std::max((k - 1) * dt, 5 * dt - w / 2), hi = std::min(k * dt, 5 * dt + w / 2);
+      if (hi > lo) p += 40.0 * (hi - lo);
+      const Vector6 tau_S = k == 5 ? v6(0, 40, 0, 0, 0, 0) : Vector6::Zero();
+      const Vector6 r = dut.update(v6(0, p, 0, 0, 0, 0), g, Vector6::Zero(), g, Vector6::Zero(), dt);
+      const Vector6 tau_k = r - dut.lag(tau_S, dt);
+      EXPECT_LE(std::abs(tau_k[1]), dut.sampling_uncertainty()[1] + 1e-9) << "w = " << w << ", k = " << k;
+      worst = std::max(worst, std::abs(tau_k[1]));
+    }
+    EXPECT_GT(worst, 1.0) << "w = " << w << ": the case must produce an error for the bound to cover";
+  }
+}
+
 TEST(MomentumObserver, StableAtALargeGainTimesPeriod) {
   MomentumObserver dut(MomentumObserverConfig{500.0});  // K dt = 4 at 8 ms: explicit Euler would diverge
   dut.reset(Vector6::Zero());
