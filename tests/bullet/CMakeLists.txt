@@ -2,23 +2,23 @@
 # the URDF conversion and the scene parser are also checked directly through the backend's library.
 set(_bullet_defs "HAPTEL_BULLET_PLUGIN=\"$<TARGET_FILE:bullet_backend>\"" "HAPTEL_ASSET_DIR=\"${PROJECT_SOURCE_DIR}/assets\"")
 
-haptel_add_test(test_bullet_plugin SOURCES test_bullet_plugin.cpp LIBRARIES urdfdom::urdfdom_model Eigen3::Eigen haptel::sdk ${CMAKE_DL_LIBS})
+haptel_add_test(test_bullet_plugin SOURCES test_bullet_plugin.cpp LIBRARIES urdfdom::urdfdom_model Eigen3::Eigen haptel::sdk haptel_test_support ${CMAKE_DL_LIBS})
 target_compile_definitions(test_bullet_plugin PRIVATE ${_bullet_defs})
 add_dependencies(test_bullet_plugin bullet_backend)
 
 haptel_add_test(test_bullet_model SOURCES test_bullet_model.cpp LIBRARIES haptel_bullet_sim urdfdom::urdfdom_model)
 target_compile_definitions(test_bullet_model PRIVATE ${_bullet_defs})
 
-haptel_add_test(test_bullet_camera SOURCES test_bullet_camera.cpp LIBRARIES Eigen3::Eigen haptel::sdk ${OpenCV_LIBS} ${CMAKE_DL_LIBS})
+haptel_add_test(test_bullet_camera SOURCES test_bullet_camera.cpp LIBRARIES Eigen3::Eigen haptel::sdk haptel_test_support ${OpenCV_LIBS} ${CMAKE_DL_LIBS})
 target_compile_definitions(test_bullet_camera PRIVATE ${_bullet_defs})
 add_dependencies(test_bullet_camera bullet_backend)
 
 # Own binary: it replaces the global operator new to count allocations.
-haptel_add_test(test_bullet_alloc SOURCES test_bullet_alloc.cpp LIBRARIES haptel_test_alloc_counter Eigen3::Eigen haptel::sdk ${CMAKE_DL_LIBS})
+haptel_add_test(test_bullet_alloc SOURCES test_bullet_alloc.cpp LIBRARIES haptel_test_alloc_counter Eigen3::Eigen haptel::sdk haptel_test_support ${CMAKE_DL_LIBS})
 target_compile_definitions(test_bullet_alloc PRIVATE ${_bullet_defs})
 add_dependencies(test_bullet_alloc bullet_backend)
 
 # The real `haptel bench sim`, run as a subprocess.
-haptel_add_test(test_bench_sim_cli SOURCES test_bench_sim_cli.cpp LIBRARIES nlohmann_json::nlohmann_json)
+haptel_add_test(test_bench_sim_cli SOURCES test_bench_sim_cli.cpp LIBRARIES nlohmann_json::nlohmann_json haptel_test_support)
 target_compile_definitions(test_bench_sim_cli PRIVATE "HAPTEL_BINARY=\"$<TARGET_FILE:haptel>\"")
 add_dependencies(test_bench_sim_cli haptel bullet_backend)

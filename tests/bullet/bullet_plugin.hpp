@@ -2,7 +2,6 @@
 // every declared parameter passed with its default unless the test overrides it.
 #pragma once
 
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -11,20 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "backend_library.hpp"
 #include "haptel/backend_abi.h"
 
 namespace haptel::bullet::testing {
 
-inline const haptel_descriptor& bullet_descriptor() {
-  static const haptel_descriptor* d = [] {
-    void* lib = dlopen(HAPTEL_BULLET_PLUGIN, RTLD_NOW | RTLD_LOCAL);
-    if (lib == nullptr) throw std::runtime_error(std::string("dlopen: ") + dlerror());
-    auto entry = reinterpret_cast<haptel_entry_fn>(dlsym(lib, HAPTEL_ENTRY_SYMBOL));
-    if (entry == nullptr) throw std::runtime_error("no entry point");
-    return entry();
-  }();
-  return *d;
-}
+inline const haptel_descriptor& bullet_descriptor() { return haptel_test::backend_descriptor(HAPTEL_BULLET_PLUGIN); }
 
 inline std::string asset(const std::string& rel) { return std::string(HAPTEL_ASSET_DIR) + "/" + rel; }
 
@@ -39,20 +30,8 @@ struct Options {
 
 class BulletPlugin {
  public:
-  explicit BulletPlugin(const Options& o) : opts_(o) {
-    const haptel_descriptor& d = bullet_descriptor();
-    vt_ = static_cast<const haptel_backend_vtable*>(d.vtable);
-    for (uint32_t i = 0; i < d.n_params; ++i) {
-      const auto& spec = d.params[i];
-      auto it = o.params.find(spec.key);
-      kv_.emplace_back(spec.key, it != o.params.end() ? it->second : std::string(spec.default_value ? spec.default_value : ""));
-    }
-    for (const auto& [k, v] : o.params) {
-      bool known = false;
-      for (const auto& kv : kv_) known = known || kv.first == k;
-      if (!known) throw std::runtime_error("test passes unknown parameter " + k);
-    }
-    for (const auto& kv : kv_) values_.push_back({kv.first.c_str(), kv.second.c_str()});
+  explicit BulletPlugin(const Options& o)
+      : opts_(o), vt_(static_cast<const haptel_backend_vtable*>(bullet_descriptor().vtable)), params_(bullet_descriptor(), o.params) {
     host_.struct_size = sizeof host_;
     host_.ctx = this;
     host_.log = [](void* ctx, int32_t level, const char*, const char* msg) {
@@ -69,7 +48,7 @@ class BulletPlugin {
     host_.seed = o.seed;
     host_.realtime = 0;
     char err[256] = "";
-    create_status_ = vt_->create(&host_, values_.data(), static_cast<uint32_t>(values_.size()), &inst_, err, sizeof err);
+    create_status_ = vt_->create(&host_, params_.data(), params_.size(), &inst_, err, sizeof err);
     create_error_ = err;
   }
   ~BulletPlugin() {
@@ -144,8 +123,7 @@ class BulletPlugin {
  private:
   Options opts_;
   const haptel_backend_vtable* vt_ = nullptr;
-  std::vector<std::pair<std::string, std::string>> kv_;
-  std::vector<haptel_param_value> values_;
+  haptel_test::ParamList params_;
   haptel_host host_{};
   void* inst_ = nullptr;
   haptel_status create_status_ = HAPTEL_E_INTERNAL;

@@ -2,7 +2,6 @@
 // where the time went, parsed from the backend's own profile), both modes, and a clear refusal of a
 // missing scene.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <array>
 #include <cmath>
@@ -10,22 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "run_command.hpp"
+
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
+using CliRun = haptel_test::CommandRun;
 
 CliRun haptel(const std::string& args, bool with_stderr = true) {
-  const std::string cmd = std::string("'") + HAPTEL_BINARY + "' " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return {-1, ""};
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (const std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return haptel_test::run_command(std::string("'") + HAPTEL_BINARY + "' " + args + (with_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 TEST(BenchSimCli, BackendModeReportsTheRealTimeFactorAndWhereTheTimeWent) {

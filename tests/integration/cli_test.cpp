@@ -1,7 +1,6 @@
 // The CLI as users and their scripts see it: exit codes, messages naming file/line/key, the plug-in
 // listing, and the default simulated trial leaving log.csv and summary.json.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <array>
@@ -12,25 +11,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "run_command.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
+using Result = haptel_test::CommandRun;  // out: stdout and stderr together
 
 Result haptel(const std::string& args) {
-  Result r;
-  const std::string cmd = "HAPTEL_PLUGIN_PATH= " + std::string(HAPTEL_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return haptel_test::run_command("HAPTEL_PLUGIN_PATH= " + std::string(HAPTEL_EXE) + " " + args + " 2>&1");
 }
 
 fs::path scratch(const std::string& name) {

@@ -9,7 +9,7 @@ haptel_add_test(test_bench_run SOURCES test_bench_run.cpp LIBRARIES haptel_bench
 target_compile_definitions(test_bench_run PRIVATE ${_urdf} "HAPTEL_PLUGIN_DIR=\"${HAPTEL_PLUGIN_OUTPUT_DIR}\"")
 add_dependencies(test_bench_run bullet_backend)
 # The real `haptel` binary, run as a subprocess.
-haptel_add_test(test_bench_cli SOURCES test_bench_cli.cpp LIBRARIES nlohmann_json::nlohmann_json)
+haptel_add_test(test_bench_cli SOURCES test_bench_cli.cpp LIBRARIES nlohmann_json::nlohmann_json haptel_test_support)
 target_compile_definitions(test_bench_cli PRIVATE "HAPTEL_BINARY=\"$<TARGET_FILE:haptel>\"")
 add_dependencies(test_bench_cli haptel bullet_backend)
 # The pruned ground-truth query against the exhaustive one, in shipped scenes.

@@ -1,7 +1,6 @@
 // The real `haptel bench contacts` / `haptel bench merge`, run as a user (or a Slurm array) would:
 // shards in separate processes, merged, equal to the single run; exit codes and messages for bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
@@ -11,24 +10,16 @@
 #include <sstream>
 #include <string>
 
+#include "run_command.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
+using CliRun = haptel_test::CommandRun;
 
 CliRun haptel(const std::string& args) {
-  const std::string cmd = std::string("CI=true '") + HAPTEL_BINARY + "' " + args + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return {-1, ""};
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (const std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return haptel_test::run_command(std::string("CI=true '") + HAPTEL_BINARY + "' " + args + " 2>&1");
 }
 
 nlohmann::json metrics(const fs::path& dir) {

@@ -3,7 +3,6 @@
 // runtime's loop runs paced by the robot, that commands reach the robot and that the arm is left at rest
 // with the sensor stream stopped when the trial ends.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,6 +17,7 @@
 
 #include "netft_emulator.hpp"
 #include "rtde_emulator.hpp"
+#include "run_command.hpp"
 
 namespace fs = std::filesystem;
 
@@ -25,13 +25,10 @@ namespace haptel::ur_rtde::testing {
 namespace {
 
 int run_haptel(const std::string& args, std::string* out) {
-  const std::string cmd = "HAPTEL_PLUGIN_PATH= " + std::string(HAPTEL_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return -1;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) *out += buf.data();
-  const int status = pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const haptel_test::CommandRun r =
+      haptel_test::run_command("HAPTEL_PLUGIN_PATH= " + std::string(HAPTEL_EXE) + " " + args + " 2>&1");
+  *out += r.out;
+  return r.code;
 }
 
 TEST(UrRtdeTrial, ShippedRealRobotConfigRunsAgainstTheEmulators) {

@@ -3,7 +3,6 @@
 // plug-in's Net F/T thread logs too.
 #pragma once
 
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <map>
@@ -12,38 +11,17 @@
 #include <string>
 #include <vector>
 
+#include "backend_library.hpp"
 #include "haptel/backend_abi.h"
 
 namespace haptel::ur_rtde::testing {
 
-inline const haptel_descriptor& ur_rtde_descriptor() {
-  static const haptel_descriptor* d = [] {
-    void* lib = dlopen(HAPTEL_UR_RTDE_PLUGIN, RTLD_NOW | RTLD_LOCAL);
-    if (lib == nullptr) throw std::runtime_error(std::string("dlopen: ") + dlerror());
-    auto entry = reinterpret_cast<haptel_entry_fn>(dlsym(lib, HAPTEL_ENTRY_SYMBOL));
-    if (entry == nullptr) throw std::runtime_error("no entry point");
-    return entry();
-  }();
-  return *d;
-}
+inline const haptel_descriptor& ur_rtde_descriptor() { return haptel_test::backend_descriptor(HAPTEL_UR_RTDE_PLUGIN); }
 
 class UrRtdePlugin {
  public:
-  explicit UrRtdePlugin(const std::map<std::string, std::string>& params) {
-    const haptel_descriptor& d = ur_rtde_descriptor();
-    vt_ = static_cast<const haptel_backend_vtable*>(d.vtable);
-    for (const auto& [k, v] : params) {
-      bool known = false;
-      for (uint32_t i = 0; i < d.n_params; ++i) known = known || k == d.params[i].key;
-      if (!known) throw std::runtime_error("test passes unknown parameter " + k);
-    }
-    for (uint32_t i = 0; i < d.n_params; ++i) {
-      const auto& spec = d.params[i];
-      auto it = params.find(spec.key);
-      if (it == params.end() && spec.default_value == nullptr) continue;  // a required one left out on purpose
-      kv_.emplace_back(spec.key, it != params.end() ? it->second : std::string(spec.default_value));
-    }
-    for (const auto& kv : kv_) values_.push_back({kv.first.c_str(), kv.second.c_str()});
+  explicit UrRtdePlugin(const std::map<std::string, std::string>& params)
+      : vt_(static_cast<const haptel_backend_vtable*>(ur_rtde_descriptor().vtable)), params_(ur_rtde_descriptor(), params) {
     host_.struct_size = sizeof host_;
     host_.ctx = this;
     host_.log = [](void* ctx, int32_t level, const char*, const char* msg) {
@@ -58,7 +36,7 @@ class UrRtdePlugin {
     host_.seed = 1;
     host_.realtime = 1;
     char err[256] = "";
-    create_status_ = vt_->create(&host_, values_.data(), static_cast<uint32_t>(values_.size()), &inst_, err, sizeof err);
+    create_status_ = vt_->create(&host_, params_.data(), params_.size(), &inst_, err, sizeof err);
     create_error_ = err;
   }
   ~UrRtdePlugin() { destroy(); }
@@ -117,8 +95,7 @@ class UrRtdePlugin {
 
  private:
   const haptel_backend_vtable* vt_ = nullptr;
-  std::vector<std::pair<std::string, std::string>> kv_;
-  std::vector<haptel_param_value> values_;
+  haptel_test::ParamList params_;
   haptel_host host_{};
   void* inst_ = nullptr;
   haptel_status create_status_ = HAPTEL_E_INTERNAL;

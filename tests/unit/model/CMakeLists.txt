@@ -8,6 +8,6 @@ target_compile_definitions(test_model_inspect PRIVATE ${_urdf})
 haptel_add_test(test_model_alloc SOURCES test_model_alloc.cpp LIBRARIES haptel_test_alloc_counter haptel_model)
 target_compile_definitions(test_model_alloc PRIVATE ${_urdf})
 # The real CLI binary, run as a subprocess.
-haptel_add_test(test_model_cli SOURCES test_model_cli.cpp LIBRARIES nlohmann_json::nlohmann_json)
+haptel_add_test(test_model_cli SOURCES test_model_cli.cpp LIBRARIES nlohmann_json::nlohmann_json haptel_test_support)
 target_compile_definitions(test_model_cli PRIVATE ${_urdf} "HAPTEL_BINARY=\"$<TARGET_FILE:haptel>\"")
 add_dependencies(test_model_cli haptel)

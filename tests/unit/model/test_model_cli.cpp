@@ -1,6 +1,5 @@
 // The real `haptel inspect` binary, run as a user would: exit codes, JSON on stdout, reasons on stderr.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <array>
 #include <cmath>
@@ -8,23 +7,15 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "run_command.hpp"
+
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
+using CliRun = haptel_test::CommandRun;
 
 // Runs `haptel <args>` with stderr folded into the output when `with_stderr`.
 CliRun haptel(const std::string& args, bool with_stderr = false) {
-  const std::string cmd = std::string("'") + HAPTEL_BINARY + "' " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return {-1, ""};
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (const std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return haptel_test::run_command(std::string("'") + HAPTEL_BINARY + "' " + args + (with_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 const std::string kUrdf = std::string("'") + HAPTEL_UR5_URDF + "'";
