@@ -7,7 +7,8 @@ function(haptel_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main GTest::gmock)
   haptel_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HAPTEL_PLUGIN_PATH=")
+  # A hung test (a deadlock) fails after 5 min instead of holding CI until its overall limit.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HAPTEL_PLUGIN_PATH=" TIMEOUT 300)
 endfunction()
 
 haptel_add_subdirectories()

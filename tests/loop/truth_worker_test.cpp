@@ -129,10 +129,24 @@ TEST(TruthWorker, RefusesASecondJobAndMoreContactsThanItHasRoomFor) {
   EXPECT_THROW(worker.post(q, {}, no_target, row), std::logic_error);
   worker.collect();
   EXPECT_FALSE(std::isnan(row[col::gt_dist])) << "the job ran";
-  // A worker destroyed with a job still posted (the loop left by an exception) joins its thread.
-  for (int k = 0; k < 50; ++k) {
+}
+
+TEST(TruthWorker, DestroyedWithAJobPostedOrRunningItStops) {
+  // The loop may be left by an exception with a job posted, or the worker still computing one; the
+  // destructor must stop the thread in either case (a kDone stored over the quit request would hang it).
+  const auto model = make_model();
+  GroundTruth truth(model, HAPTEL_UR5_URDF, scene("soft_target_a.yaml"), haptel::truth::default_truth_values());
+  haptel::log::LogRow row;
+  row.clear();
+  const Vector6 q = (Vector6() << 0, -1.5708, 1.5708, 0, 1.5708, -1.5708).finished();
+  const Eigen::Vector3d no_target = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  for (int k = 0; k < 300; ++k) {
     TruthWorker short_lived(truth, 2);
     short_lived.post(q, {}, no_target, row);
+    // 0 to 30 us: before, during and after the worker's ~10 us query.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(k % 31);
+    while (std::chrono::steady_clock::now() < until) {
+    }
   }
 }
 

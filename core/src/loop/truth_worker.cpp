@@ -22,10 +22,13 @@ TruthWorker::TruthWorker(truth::GroundTruth& truth, std::size_t max_contacts)
 TruthWorker::~TruthWorker() {
   // Waiting on an atomic returns only once its value changed, so quitting is a state of its own. A job
   // still posted is left undone; a running one finishes first.
-  uint32_t s = state_.load(std::memory_order_acquire);
-  while (!state_.compare_exchange_weak(s, kQuit, std::memory_order_acq_rel)) {
-    if (s == kRunning) state_.wait(s, std::memory_order_acquire);
-    s = state_.load(std::memory_order_acquire);
+  for (;;) {
+    uint32_t s = state_.load(std::memory_order_acquire);
+    if (s == kRunning) {  // the worker's store of kDone must not overwrite kQuit
+      state_.wait(s, std::memory_order_acquire);
+      continue;
+    }
+    if (state_.compare_exchange_weak(s, kQuit, std::memory_order_acq_rel)) break;
   }
   state_.notify_all();
   thread_.join();
