@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The README's two quick-start commands, each self-contained on a fresh Debian 12 machine:
 #   bash cmake/quickstart.sh run    install deps, build (Release), run the default simulated trial, print its report
-#   bash cmake/quickstart.sh test   install deps, build Release and ASan+UBSan, run the whole ctest suite in both
-# Build trees: build/release and build/asan-ubsan (ccache is used when installed).
+#   bash cmake/quickstart.sh test   install deps, build Release and ASan+UBSan, run the whole ctest suite in both,
+#                                   then the multi-threaded runtime's tests under ThreadSanitizer
+# Build trees: build/release, build/asan-ubsan and build/tsan (ccache is used when installed).
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$top"
@@ -32,6 +33,12 @@ case "${1:-}" in
       configure_and_build "$preset"
       ctest --test-dir "build/$preset" --output-on-failure -j "$jobs" --timeout 600
     done
+    if [ -z "${HAPTEL_TEST_CONFIGS:-}" ]; then
+      echo "=== ctest: tsan (the multi-threaded runtime's tests)"
+      cmake -S . -B build/tsan -G Ninja -C cmake/presets/tsan.cmake >/dev/null
+      cmake --build build/tsan -j "$jobs" --target truth_worker_test loop_test
+      ctest --test-dir build/tsan --output-on-failure -j "$jobs" --timeout 600 -R '^(TruthWorker|BothPaths/TruthWorkerPaths|Loop)\.'
+    fi
     ;;
   *)
     echo "usage: $0 run|test" >&2
