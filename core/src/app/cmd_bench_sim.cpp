@@ -1,5 +1,6 @@
 // `haptel bench sim --scene SCENE [--seconds T] [--camera on|off] [--config FILE | --backend-only] [--json]`:
-// the real-time factor of a scene at 1 kHz physics with the whole runtime on, or of the backend alone. Thin on purpose: the work is haptel::bench::run_sim_bench.
+// the real-time factor of a scene at 1 kHz physics with the whole runtime on, or of the backend alone.
+// Thin on purpose: the work is haptel::bench::run_sim_bench.
 // `bench` is a parent shared with other benchmarks (cycle, contacts, merge): whoever registers first
 // creates it.
 #include <iostream>

@@ -1,12 +1,12 @@
 #include "loop/runtime.hpp"
 
 #include <array>
-#include <csignal>
 #include <cmath>
-#include <limits>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -353,6 +353,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     if (unfinished.row == nullptr) return true;
     log::LogRow& done_row = *unfinished.row;
     unfinished.row = nullptr;
+    bool truth_ok = true;
     if (truth_worker) {
       try {
         const TruthWorker::Maxima m = truth_worker->collect();
@@ -360,14 +361,14 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
         true_max_tau_k = std::max(true_max_tau_k, m.tau_k_norm);
       } catch (const std::exception& e) {
         truth_error = std::string("ground truth: ") + e.what();
-        return false;
+        truth_ok = false;  // the row is still logged: the estimates and the command are valid
       }
     }
     if (csv && static_cast<int64_t>(unfinished.cycle) % log_every == 0) csv->push(done_row);
     if (options.on_cycle)
       options.on_cycle(CycleView{unfinished.cycle, unfinished.t_s, unfinished.state, unfinished.hand,
                                  unfinished.result, done_row});
-    return true;
+    return truth_ok;
   };
 
   for (; cycle < max_cycles; ++cycle) {
