@@ -8,3 +8,7 @@ add_dependencies(armband_trial_test haptel haptic_armband_serial fake_backend lo
 target_include_directories(armband_trial_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/haptic_armband_serial)
 target_compile_definitions(armband_trial_test PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>"
   HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HAPTEL_LOOP_FIXTURE_DIR="${PROJECT_BINARY_DIR}/tests/loop/fixtures")
+
+haptel_add_test(bullet_push_trial_test SOURCES bullet_push_trial_test.cpp LIBRARIES haptel_test_support)
+add_dependencies(bullet_push_trial_test haptel bullet_backend haptic_virtual haptel_input_recorded)
+target_compile_definitions(bullet_push_trial_test PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>" HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
