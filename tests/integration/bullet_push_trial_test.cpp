@@ -1,4 +1,4 @@
-// Issue 4's check, end to end through the real `haptel run` with the Bullet backend: a scripted 30 N push
+// Issue 4's checks, end to end through the real `haptel run` with the Bullet backend. A scripted 30 N push
 // on link 3 (the forearm) of the robot holding still gives true contact forces of 30 N on that link and an
 // estimated τ_k that turns on the upper-arm channel only — with the default momentum observer and with
 // the paper's static estimator. Only the observer is also silent before and after the push: the static
@@ -94,6 +94,29 @@ TEST_P(BulletPushTrial, ThirtyNewtonsOnLinkThreeTurnOnTheUpperArmChannelOnly) {
   if (std::string(GetParam()) == "momentum_observer") {
     EXPECT_EQ(quiet_upper_on, 0) << "and the upper-arm channel off before and after it";
   }
+}
+
+// Issue 4's determinism check through the whole runtime (the ground truth on its worker thread, the log
+// writer on its own): the default trial, same seed → the same log.csv byte for byte; another seed (the
+// simulated sensor and current noise) → another log.
+TEST(BulletTrial, TwoRunsWithOneSeedWriteTheSameLogAndAnotherSeedDoesNot) {
+  const fs::path dir = fs::temp_directory_path() / ("haptel_determinism_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  auto run = [&](const std::string& name, int seed) {
+    const haptel_test::CommandRun r = haptel_test::run_command(
+        "HAPTEL_PLUGIN_PATH= " + std::string(HAPTEL_EXE) + " run " + HAPTEL_SOURCE_DIR + "/assets/configs/default.yaml --fast -q" +
+        " --duration 3 --out " + (dir / name).string() + " --set run.seed=" + std::to_string(seed) + " 2>&1");
+    EXPECT_EQ(r.code, 0) << r.out;
+    std::ifstream in(dir / name / "log.csv", std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    return bytes.str();
+  };
+  const std::string a = run("a", 7), b = run("b", 7), c = run("c", 8);
+  EXPECT_GT(a.size(), 100000u) << "375 rows of the whole trial";
+  EXPECT_TRUE(a == b) << "same config and seed: byte-identical logs";
+  EXPECT_FALSE(a == c) << "another seed: other noise";
+  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Estimators, BulletPushTrial, ::testing::Values("momentum_observer", "static"),
