@@ -56,6 +56,7 @@ TEST(BenchSimCli, TheDefaultModeTimesAWholeTrialOfASceneGivenByName) {
   EXPECT_GE(j["outside_backend_s"].get<double>(), 0.0);
   EXPECT_NE(j["scene"].get<std::string>().find("scenes/soft_target_b.yaml"), std::string::npos) << j["scene"];
   EXPECT_EQ(haptel("bench sim --scene soft_target_b --backend-only --runtime").code, 2) << "two modes at once";
+  EXPECT_NE(j["machine"].get<std::string>().find("logical cores"), std::string::npos) << "the machine is noted";
 }
 
 // The runtime mode's steady state: one trial of the looped sweep recording, which reaches the hard

@@ -45,7 +45,8 @@ TEST(BenchCli, ShardProcessesMergeToTheSingleRun) {
   EXPECT_EQ(single["episodes"], 6);
   EXPECT_EQ(single["seed"], 3);
   EXPECT_TRUE(single["estimators"].contains("momentum_observer"));
-  EXPECT_EQ(metrics(base / "merged"), single);
+  EXPECT_NE(single["machine"].get<std::string>().find("logical cores"), std::string::npos) << "wall_s's machine is noted";
+  EXPECT_EQ(metrics(base / "merged"), single) << "the shards ran here too: the same machine";
   // Merging a shard with itself is refused, naming the episode.
   const CliRun twice = haptel("bench merge '" + (base / "a").string() + "' '" + (base / "a").string() + "' --out '" +
                               (base / "bad").string() + "'");

@@ -29,6 +29,7 @@
 #include "stages/pipeline.hpp"
 #include "stages/stage_config.hpp"
 #include "truth/geometry_sources.hpp"
+#include "log/machine.hpp"
 #include "truth/ground_truth.hpp"
 
 namespace haptel::bench {
@@ -574,6 +575,7 @@ ContactBenchRun run_contact_bench(const ContactBenchOptions& o) {
   run.episodes = std::move(shared.results);
   run.scoring = o.scoring;
   run.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  run.machine = log::machine_text(log::this_machine());
   if (o.progress) print_progress(*o.progress, run.episodes.size(), run.episodes.size(), run.wall_s, true);
   return run;
 }

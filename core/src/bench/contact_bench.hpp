@@ -66,6 +66,7 @@ struct ContactBenchRun {
   std::string calibration_source;        // "auto (...)", "nominal" or the file
   std::vector<std::pair<std::string, std::string>> calibration;  // estimation.* overrides every estimator got
   double wall_s = 0;                     // sum over the merged runs
+  std::string machine;                   // what wall_s was measured on (log::machine_text; merged: each distinct one)
   std::vector<EpisodeResult> episodes;   // sorted by index
   ScoringSettings scoring;
 };

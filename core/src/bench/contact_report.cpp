@@ -150,6 +150,7 @@ std::string raw_json(const ContactBenchRun& run) {
                {"scoring",
                 {run.scoring.threshold_N, run.scoring.strong_N, run.scoring.event_gap_cycles, run.scoring.free_settle_s}},
                {"wall_s", run.wall_s},
+               {"machine", run.machine},
                {"episodes", episodes}};
   return root.dump() + "\n";
 }
@@ -172,6 +173,7 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
     run.scoring.threshold_N = sc.at(0), run.scoring.strong_N = sc.at(1), run.scoring.event_gap_cycles = sc.at(2),
     run.scoring.free_settle_s = sc.at(3);
     run.wall_s = root.at("wall_s").get<double>();
+    run.machine = root.value("machine", "unknown");
     for (const auto& je : root.at("episodes")) {
       EpisodeResult ep;
       ep.index = je.at("index"), ep.kind = je.at("kind"), ep.cycles = je.at("cycles"), ep.cycles_scored = je.at("cycles_scored");
@@ -235,7 +237,7 @@ std::string metrics_json(const ContactBenchRun& run) {
                               {"confusion", confusion_json(m.confusion)}};
   }
   ordered_json root = {{"episodes", run.episodes.size()}, {"seed", run.seed}, {"wall_s", run.wall_s},
-                       {"calibration", calibration_json(run)}, {"estimators", est}};
+                       {"machine", run.machine}, {"calibration", calibration_json(run)}, {"estimators", est}};
   return root.dump(2) + "\n";
 }
 
@@ -287,6 +289,7 @@ std::string details_json(const ContactBenchRun& run) {
                        {"seed", run.seed},
                        {"shards", run.shards},
                        {"wall_s", run.wall_s},
+                       {"machine", run.machine},
                        {"simulated_s", sim_s},
                        {"cycles_scored", cycles},
                        {"episode_kinds", kinds_j},
@@ -341,7 +344,8 @@ std::string metrics_markdown(const ContactBenchRun& run) {
   std::ostringstream md;
   md << "# haptel bench contacts\n\n";
   md << "Episodes " << run.episodes.size() << " (of " << run.n << ", shards " << run.shards << "), seed " << run.seed
-     << ", wall " << fixed(run.wall_s, 1) << " s, simulated " << fixed(sim_s, 0) << " s, " << cycles << " scored cycles. Kinds:";
+     << ", wall " << fixed(run.wall_s, 1) << " s (" << run.machine << "), simulated " << fixed(sim_s, 0) << " s, " << cycles
+     << " scored cycles. Kinds:";
   for (const auto& [k, n] : kinds) md << " " << k << " " << n << ";";
   md << " protective stops " << stops << "; cycles where FCL and the simulation's contacts disagree on a channel "
      << disagree << ".\n\nEstimators' joint model: " << run.calibration_source;
@@ -454,6 +458,7 @@ ContactBenchRun merge_bench_runs(const std::vector<ContactBenchRun>& runs) {
     }
     out.shards += (i ? "+" : "") + r.shards;
     out.wall_s += r.wall_s;
+    if (out.machine.find(r.machine) == std::string::npos) out.machine += (out.machine.empty() ? "" : "; ") + r.machine;
   }
   std::sort(out.episodes.begin(), out.episodes.end(), [](const EpisodeResult& a, const EpisodeResult& b) { return a.index < b.index; });
   return out;

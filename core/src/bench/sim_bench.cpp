@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "log/log_row.hpp"
+#include "log/machine.hpp"
 #include "loop/runtime.hpp"
 #include "model/robot_model.hpp"
 #include "plugin/instances.hpp"
@@ -373,12 +374,12 @@ void print_sim_bench(const SimBenchResult& r, bool json, std::ostream& out) {
                   "\"camera_render_s\": %.4f, \"camera_video_s\": %.4f, \"camera_frames\": %d, \"backend_other_s\": %.4f, "
                   "\"outside_backend_s\": %.4f, \"contact_cycles\": %lld, \"cycles\": %lld, \"trials\": %d, \"motion\": \"%s\", \"outcome\": \"%s\", "
                   "\"setup_s\": %.4f, \"loop_s\": %.4f, \"shutdown_s\": %.4f, \"steady_real_time_factor\": %.2f, \"backend_s\": %.4f, "
-                  "\"runtime_us_per_cycle\": %.2f}\n",
+                  "\"runtime_us_per_cycle\": %.2f, \"machine\": ",
                   r.mode.c_str(), esc(r.scene).c_str(), r.camera ? "true" : "false", r.seconds, r.wall_s, r.real_time_factor, r.physics_steps,
                   r.physics_s, r.physics_steps > 0 ? 1e6 * r.physics_s / static_cast<double>(r.physics_steps) : 0.0, r.camera_render_s,
                   r.camera_video_s, r.camera_frames, r.backend_other_s, r.outside_backend_s, r.contact_cycles, r.cycles, r.trials, r.motion.c_str(),
                   esc(r.outcome).c_str(), r.setup_s, r.loop_s, r.shutdown_s, r.steady_real_time_factor, r.backend_s, r.runtime_us_per_cycle);
-    out << buf;
+    out << buf << "\"" << esc(log::machine_text(log::this_machine())) << "\"}\n";
     return;
   }
   std::snprintf(buf, sizeof buf, "bench sim (%s): %s, camera %s\n  %.2f s simulated in %.3f s wall: real-time factor %.1fx\n", r.mode.c_str(),
@@ -404,7 +405,7 @@ void print_sim_bench(const SimBenchResult& r, bool json, std::ostream& out) {
                   r.motion.c_str(), r.contact_cycles, r.cycles);
     out << buf;
   }
-  out << "  outcome: " << r.outcome << "\n";
+  out << "  outcome: " << r.outcome << "\n  machine: " << log::machine_text(log::this_machine()) << "\n";
 }
 
 }  // namespace haptel::bench

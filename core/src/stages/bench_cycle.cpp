@@ -12,6 +12,7 @@
 #include <ostream>
 #include <vector>
 
+#include "log/machine.hpp"
 #include "model/robot_model.hpp"
 #include "stages/pipeline.hpp"
 #include "stages/stage_config.hpp"
@@ -202,10 +203,10 @@ void print_bench_cycle(const BenchCycleResult& r, bool json, std::ostream& out) 
     std::snprintf(buf, sizeof buf,
                   ", \"solver\": \"KDL ChainIkSolverPos_LMA\", \"ik_failures\": %d}, \"ratio_median\": %.2f, "
                   "\"ratio_p99\": %.2f, \"cycles\": %d, \"track_error_m\": %.5f, \"baseline_track_error_m\": %.5f, "
-                  "\"safety_stops\": %d}\n",
+                  "\"safety_stops\": %d, \"machine\": ",
                   r.baseline_ik_failures, r.ratio_median(), r.ratio_p99(), r.haptel.cycles, r.haptel_track_error_m,
                   r.baseline_track_error_m, r.safety_stops);
-    out << buf;
+    out << buf << "\"" << log::machine_text(log::this_machine()) << "\"}\n";
     return;
   }
   print_timing_text("haptel cycle (one DLS step):", r.haptel, out);
@@ -215,7 +216,7 @@ void print_bench_cycle(const BenchCycleResult& r, bool json, std::ostream& out) 
                 "%.4f m vs %.4f m; safety stops %d)\n",
                 r.ratio_median(), r.ratio_p99(), r.haptel.cycles, r.baseline_ik_failures, r.haptel_track_error_m,
                 r.baseline_track_error_m, r.safety_stops);
-  out << buf;
+  out << buf << "machine: " << log::machine_text(log::this_machine()) << "\n";
 }
 
 }  // namespace haptel::stages

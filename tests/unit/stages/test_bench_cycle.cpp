@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <sstream>
+#include <thread>
 
+#include "log/machine.hpp"
 #include "stages/bench_cycle.hpp"
 
 using haptel::stages::BenchCycleOptions;
@@ -40,4 +42,9 @@ TEST(BenchCycle, ShortRunIsAValidClosedLoopAndPrintsTheKeys) {
   std::ostringstream text;
   print_bench_cycle(r, false, text);
   EXPECT_NE(text.str().find("median_us"), std::string::npos);
+  // The machine the figures were measured on, in both forms.
+  const std::string machine = haptel::log::machine_text(haptel::log::this_machine());
+  EXPECT_NE(machine.find(std::to_string(std::thread::hardware_concurrency()) + " logical cores"), std::string::npos) << machine;
+  EXPECT_NE(json.str().find("\"machine\": \"" + machine + "\""), std::string::npos) << json.str();
+  EXPECT_NE(text.str().find("machine: " + machine), std::string::npos) << text.str();
 }
