@@ -107,6 +107,12 @@ TEST_P(TruthWorkerPaths, SameResultsAsTheGroundTruthComputedDirectly) {
   }
   EXPECT_GT(in_contact, 30) << "the draw must exercise contacts";
   EXPECT_GT(with_force, 30) << "and true forces";
+  // Each regime exercised the path it is named after at least once (how often depends on the machine).
+  if (GetParam() == Path::Worker) {
+    EXPECT_LT(worker.taken_back(), 300u) << "the worker ran jobs";
+  } else {
+    EXPECT_GT(worker.taken_back(), 0u) << "collect() took jobs back";
+  }
   EXPECT_EQ(worker.collect().f_w_norm, 0.0) << "nothing posted: nothing to collect";
 }
 

@@ -54,6 +54,7 @@ TruthWorker::Maxima TruthWorker::collect() {
   uint32_t s = kPosted;
   if (state_.compare_exchange_strong(s, kRunning, std::memory_order_acquire)) {
     compute();  // the worker had not started it: no point waiting for a thread that is not running
+    ++taken_back_;
   } else if (s == kIdle) {
     return {};
   } else {

@@ -45,6 +45,8 @@ class TruthWorker {
   // e.g. by the camera's thread on a busy machine), else waited for. Rethrows what the ground truth threw
   // (the loop then stops the robot).
   Maxima collect();
+  // Jobs collect() ran itself because the worker had not started them (no free core at that moment).
+  uint64_t taken_back() const { return taken_back_; }
 
  private:
   enum State : uint32_t { kIdle, kPosted, kRunning, kDone, kQuit };
@@ -58,6 +60,7 @@ class TruthWorker {
   std::size_t n_contacts_ = 0;
   log::LogRow* row_ = nullptr;
   Maxima maxima_;
+  uint64_t taken_back_ = 0;  // loop thread only
   std::exception_ptr error_;
 
   // Who owns the job: posted by the loop, claimed (Posted -> Running) by the worker or by collect(). The
