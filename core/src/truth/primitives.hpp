@@ -1,11 +1,13 @@
 // The geometry the ground truth works with, as plain data (no FCL types): convex primitives attached to
-// a robot link or a scene object. robot_shapes.cpp reads them from the URDF, scene_shapes.cpp from the
-// scene file; contact_world.cpp turns them into FCL collision objects.
+// a robot link or a scene object. geometry_sources.cpp reads them from the URDF and the scene file,
+// contact_world.cpp turns them into FCL collision objects.
 #pragma once
 
 #include <Eigen/Geometry>
 #include <stdexcept>
 #include <string>
+
+#include "model/collision_shapes.hpp"
 
 namespace haptel::truth {
 
@@ -15,19 +17,10 @@ struct TruthError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct Primitive {
-  enum Kind { Box, Cylinder, Sphere, Capsule } kind = Box;
-  // Box: full extents x, y, z. Cylinder and capsule: radius, length of the axis segment (local z;
-  // a capsule's total length is length + 2 radius). Sphere: radius. Unused entries are 0. Metres.
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();
-};
-
-// A primitive fixed to robot link `link` (index into RobotModel::link_names()).
-struct RobotShape {
-  int link = -1;
-  Primitive primitive;
-  Eigen::Isometry3d T_L_G = Eigen::Isometry3d::Identity();  // shape frame G in the link frame L
-};
+// The robot's shapes come from the model library (model/collision_shapes.hpp): the same data, read
+// once from the URDF for the ground truth and the contact locator alike.
+using Primitive = model::Primitive;
+using RobotShape = model::LinkShape;
 
 // A primitive in the scene, at a pose in the base frame B.
 struct SceneShape {
