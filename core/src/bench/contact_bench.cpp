@@ -70,12 +70,13 @@ config::Values estimator_values(const std::string& name) {
     v.set("estimation.estimator", "static");
     v.set("estimation.arm_wrench_map", "consistent");
   } else if (name == "momentum_observer") {
-    // Ours, beyond the paper: the observer, the force at the isolated link (not its end-effector
-    // equivalent), and isolation thresholds at ~4x the calibrated joint model's residual RMS (about
+    // Ours, beyond the paper: the observer, the force at the contact point located on the isolated
+    // link's collision surface (not its end-effector equivalent, nor at the link's centre of mass as
+    // contact_link puts it), and isolation thresholds at ~4x the calibrated joint model's residual RMS (about
     // 0.35 N·m on joints 1-3, 0.1 N·m on 4-6 once filtered) instead of the uncalibrated 2 / 0.5 N·m, and
     // Eq. 8 compensating the hand's inertia as well as its weight.
     v.set("estimation.estimator", "momentum_observer");
-    v.set("estimation.arm_wrench_map", "contact_link");
+    v.set("estimation.arm_wrench_map", "contact_point");
     v.set("estimation.isolation_threshold", "1.5,1.5,1.5,0.4,0.4,0.4");
     v.set("estimation.hand_inertia", "true");
   } else {
@@ -267,7 +268,7 @@ class Worker {
     const bool tracing = index == s_.opt.trace_episode && !s_.opt.trace_path.empty();
     std::ostringstream trace;
     if (tracing) {
-      trace << "t,scored,stop_window,touch_arm,touch_hand,f_arm,f_hand,arm_joint,motor_arm,motor_hand,geometry_agrees,n_contacts";
+      trace << "t,scored,stop_window,touch_arm,touch_hand,f_arm,f_hand,arm_joint,motor_arm,motor_hand,geometry_agrees,n_contacts,tau_arm_max";
       for (int j = 1; j <= 6; ++j) trace << ",q" << j;
       for (int j = 1; j <= 6; ++j) trace << ",cmd_qd" << j;
       for (const auto& name : s_.estimators)
@@ -316,7 +317,7 @@ class Worker {
         const TruthCycle& tc = truth_series.back();
         trace << t << "," << tc.scored << "," << tc.stop_window << "," << tc.touch_arm << "," << tc.touch_hand << "," << tc.f_arm
               << "," << tc.f_hand << "," << tc.arm_joint << "," << tc.motor_arm << "," << tc.motor_hand << "," << tc.geometry_agrees
-              << "," << nc;
+              << "," << nc << "," << tc.tau_arm_max;
         for (int j = 0; j < 6; ++j) trace << "," << q[j];
         for (int j = 0; j < 6; ++j) trace << "," << qd[j];
         for (const auto& e : est) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <stdexcept>
 
 namespace haptel::stages {
 
@@ -90,7 +91,7 @@ void StaticEstimator::estimate_hand(const EstimatorInput& in, ContactEstimate& o
 
 void StaticEstimator::finish_arm(const EstimatorInput& in, ContactEstimate& out) const {
   out.isolation = most_distal_joint(out.tau_k, config_.isolation_threshold);
-  if (config_.arm_wrench_map != ArmWrenchMap::ContactLink) {
+  if (config_.arm_wrench_map == ArmWrenchMap::Consistent || config_.arm_wrench_map == ArmWrenchMap::PaperLiteral) {
     out.w_k_E = arm_wrench(in.J_B_E, in.T_B_E.linear(), out.tau_k, config_.arm_wrench_map, config_.pinv_damping);
     return;
   }
@@ -100,6 +101,15 @@ void StaticEstimator::finish_arm(const EstimatorInput& in, ContactEstimate& out)
   if (joint == 0) {
     out.w_k_E.setZero();
     return;
+  }
+  if (config_.arm_wrench_map == ArmWrenchMap::ContactPoint) {
+    if (!in.locator || !in.T_B_L)
+      throw std::logic_error("estimation.arm_wrench_map contact_point: the estimator was given no contact locator");
+    const LocatedContact c = in.locator->locate(joint, *in.T_B_L, in.J_B_E, in.T_B_E.translation(), out.tau_k);
+    if (c.found) {
+      out.w_k_E << in.T_B_E.linear().transpose() * c.f_B, Vector3d::Zero();
+      return;
+    }
   }
   out.w_k_E = link_contact_wrench(in.J_B_E, in.T_B_E, in.c_link_B[static_cast<std::size_t>(joint - 1)], joint, out.tau_k,
                                   config_.link_force_damping);

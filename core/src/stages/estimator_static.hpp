@@ -31,18 +31,24 @@
 //                       f = (J_c J_cᵀ + μ I)⁻¹ J_c τ_k,1..j,   J_c = linear Jacobian of c_j, columns 1..j,
 //                   and w_k = [R_B_Eᵀ f; 0] (Eq. 14 reads the force, in E); w_k = 0 while no joint is
 //                   above its isolation threshold (nothing beyond the model's error to render).
+//  - contact_point (ours): as contact_link, but the force at the point of link j's collision surface
+//                   that best explains τ_k (stages/contact_locator.hpp), so its magnitude does not
+//                   depend on where the centre of mass happens to be; contact_link's force where no
+//                   candidate explains τ_k with a pushing force.
 // Bias: captured with the hand unloaded (at start-up and on demand): bias = w_S − w_g at that pose, so
 // sensor offsets and the hand model's error at that pose vanish.
 #pragma once
 
 #include <array>
+#include <vector>
 
+#include "stages/contact_locator.hpp"
 #include "stages/isolation.hpp"
 #include "stages/stage_types.hpp"
 
 namespace haptel::stages {
 
-enum class ArmWrenchMap { Consistent, PaperLiteral, ContactLink };
+enum class ArmWrenchMap { Consistent, PaperLiteral, ContactLink, ContactPoint };
 
 struct StaticEstimatorConfig {
   Vector6 k_tau = (Vector6() << 13.2, 13.2, 13.2, 9.3, 9.3, 9.3).finished();      // N·m/A (Eq. 3)
@@ -77,6 +83,9 @@ struct EstimatorInput {
   Vector3d a_cog_B = Vector3d::Zero();  // m/s², the hand CoG's linear acceleration (hand_inertia)
   // Per joint i, a point on the link joint i moves (its centre of mass), in B (contact_link map).
   std::array<Vector3d, 6> c_link_B{};
+  // The contact_point map's locator and every link's pose (RobotModel::link_poses() order).
+  const ContactLocator* locator = nullptr;
+  const std::vector<Isometry3d>* T_B_L = nullptr;
 };
 
 struct ContactEstimate {

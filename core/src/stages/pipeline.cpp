@@ -93,6 +93,7 @@ struct Pipeline::Impl {
           break;
         }
     model.link_poses(Vector6::Zero(), link_poses);  // sizes the scratch vector once
+    if (cfg.estimation.arm_wrench_map == ArmWrenchMap::ContactPoint) locator.emplace(make_locator());
     // Joint limits: the URDF's position and velocity limits, and the configured speed limit if lower.
     const auto& jl = model.joint_limits();
     if (static_cast<int>(jl.size()) != kJoints)
@@ -117,10 +118,23 @@ struct Pipeline::Impl {
     in.J_B_S = in.J_B_E;
     in.J_B_S.topRows<3>() -= skew(r_ES) * in.J_B_E.bottomRows<3>();
     in.g = model.gravity(q);
-    if (cfg.estimation.arm_wrench_map == ArmWrenchMap::ContactLink) {
+    if (cfg.estimation.arm_wrench_map == ArmWrenchMap::ContactLink ||
+        cfg.estimation.arm_wrench_map == ArmWrenchMap::ContactPoint) {
       model.link_poses(q, link_poses);
       for (std::size_t i = 0; i < static_cast<std::size_t>(kJoints); ++i)
         in.c_link_B[i] = link_poses[link_of_joint[i]] * cog_of_joint[i];
+      in.T_B_L = &link_poses;
+      in.locator = locator ? &*locator : nullptr;
+    }
+  }
+
+  ContactLocator make_locator() const {
+    try {
+      return make_contact_locator(model, cfg.locator);
+    } catch (const model::ModelError& e) {
+      throw config::ConfigError(std::string("estimation.arm_wrench_map: contact_point needs the arm's collision shapes: ") + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw config::ConfigError("estimation.arm_wrench_map: contact_point: " + model.spec().urdf_path + ": " + e.what());
     }
   }
 
@@ -143,6 +157,7 @@ struct Pipeline::Impl {
 
   const model::RobotModel& model;
   std::optional<model::RobotModel> arm_model;  // the momentum observer's: the arm up to the sensor
+  std::optional<ContactLocator> locator;       // the contact_point map's
   std::array<std::size_t, kJoints> link_of_joint{};
   std::array<Vector3d, kJoints> cog_of_joint{};
   mutable std::vector<Isometry3d> link_poses;

@@ -82,7 +82,12 @@ PipelineConfig read_pipeline_config(const config::Values& v) {
   if (map == "consistent") c.estimation.arm_wrench_map = ArmWrenchMap::Consistent;
   else if (map == "paper_literal") c.estimation.arm_wrench_map = ArmWrenchMap::PaperLiteral;
   else if (map == "contact_link") c.estimation.arm_wrench_map = ArmWrenchMap::ContactLink;
-  else throw ConfigError("estimation.arm_wrench_map: expected consistent, paper_literal or contact_link, got '" + map + "'");
+  else if (map == "contact_point") c.estimation.arm_wrench_map = ArmWrenchMap::ContactPoint;
+  else throw ConfigError("estimation.arm_wrench_map: expected consistent, paper_literal, contact_link or contact_point, got '" + map + "'");
+  c.locator.spacing_m = positive(v, "estimation.contact_point_spacing");
+  c.locator.tangential_sigma_N = positive(v, "estimation.contact_tangential_sigma");
+  c.locator.force_sigma_N = positive(v, "estimation.contact_force_sigma");
+  c.locator.torque_sigma_Nm = positive_list<6>(v, "estimation.contact_torque_noise");
   c.estimation.pinv_damping = positive(v, "estimation.arm_wrench_damping", true);
   c.estimation.isolation_threshold = positive_list<6>(v, "estimation.isolation_threshold");
   c.observer.gain = positive(v, "estimation.observer_gain");

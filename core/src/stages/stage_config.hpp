@@ -7,6 +7,7 @@
 
 #include "config/values.hpp"
 #include "model/robot_model.hpp"
+#include "stages/contact_locator.hpp"
 #include "stages/estimator_static.hpp"
 #include "stages/haptic_map.hpp"
 #include "stages/ik_dls.hpp"
@@ -28,6 +29,7 @@ struct PipelineConfig {
   EstimatorKind estimator = EstimatorKind::Static;
   StaticEstimatorConfig estimation;
   MomentumObserverConfig observer;
+  ContactLocatorConfig locator;  // the contact_point map
   bool bias_on_start = true;
   HapticMapConfig haptic;
   HapticHold hold = HapticHold::PeakHold;

@@ -70,7 +70,7 @@ TEST(StageConfig, BadValuesNameTheKeyAndWhatWasExpected) {
   const Case cases[] = {
       {"estimation.k_tau", "13.2,13.2", "estimation.k_tau: expected 6 numbers, got 2"},
       {"estimation.estimator", "kalman", "expected static or momentum_observer"},
-      {"estimation.arm_wrench_map", "pinv", "expected consistent, paper_literal or contact_link"},
+      {"estimation.arm_wrench_map", "pinv", "expected consistent, paper_literal, contact_link or contact_point"},
       {"haptic_map.hold", "max", "expected peak_hold or latest"},
       {"haptic_map.forearm_motors", "+x,+y", "haptic_map.forearm_motors: expected four signed axes"},
       {"control.ik_kp", "-1", "control.ik_kp: expected a positive number"},

@@ -1,0 +1,221 @@
+// The contact locator (stages/contact_locator.hpp): surface sampling against the primitives' geometry,
+// and the located force against forces placed by hand on the UR5, whose joint torques are computed here
+// by a second method (virtual work: τ_i = f · ∂p/∂q_i, the point's motion from finite differences of the
+// link poses, no Jacobian).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "model/robot_model.hpp"
+#include "stage_test_util.hpp"
+#include "stages/contact_locator.hpp"
+#include "stages/estimator_static.hpp"
+
+namespace {
+
+using namespace stage_test;
+using haptel::model::Primitive;
+using haptel::stages::ContactLocator;
+using haptel::stages::ContactLocatorConfig;
+using haptel::stages::SurfacePoint;
+
+double area(const Primitive& p) {
+  const double r = p.size.x(), h = p.size.y();
+  switch (p.kind) {
+    case Primitive::Box: return 2 * (p.size.x() * p.size.y() + p.size.y() * p.size.z() + p.size.x() * p.size.z());
+    case Primitive::Cylinder: return 2 * kPi * r * h + 2 * kPi * r * r;
+    case Primitive::Capsule: return 2 * kPi * r * h + 4 * kPi * r * r;
+    case Primitive::Sphere: return 4 * kPi * r * r;
+  }
+  return 0;
+}
+
+// Distance of x from the primitive's surface, and whether n is the outward normal there.
+void expect_on_surface(const Primitive& p, const SurfacePoint& s) {
+  const Vector3d& x = s.p_L;
+  ASSERT_NEAR(s.n_L.norm(), 1.0, 1e-12);
+  const double r = p.size.x(), h = p.size.y();
+  switch (p.kind) {
+    case Primitive::Box: {
+      const Vector3d half = 0.5 * p.size;
+      int on_face = 0;
+      for (int i = 0; i < 3; ++i)
+        if (std::abs(s.n_L[i]) > 0.5) {
+          EXPECT_NEAR(x[i], std::copysign(half[i], s.n_L[i]), 1e-12);
+          ++on_face;
+        } else {
+          EXPECT_LE(std::abs(x[i]), half[i] + 1e-12);
+        }
+      EXPECT_EQ(on_face, 1);
+      break;
+    }
+    case Primitive::Cylinder:
+      if (std::abs(s.n_L.z()) > 0.5) {  // a cap
+        EXPECT_NEAR(x.z(), std::copysign(0.5 * h, s.n_L.z()), 1e-12);
+        EXPECT_LE(std::hypot(x.x(), x.y()), r + 1e-12);
+      } else {
+        EXPECT_NEAR(std::hypot(x.x(), x.y()), r, 1e-12);
+        EXPECT_LE(std::abs(x.z()), 0.5 * h + 1e-12);
+        EXPECT_NEAR((x - Vector3d(0, 0, x.z())).normalized().dot(s.n_L), 1.0, 1e-12);
+      }
+      break;
+    case Primitive::Capsule: {
+      const Vector3d axis_point(0, 0, std::clamp(x.z(), -0.5 * h, 0.5 * h));
+      EXPECT_NEAR((x - axis_point).norm(), r, 1e-12);
+      EXPECT_NEAR((x - axis_point).normalized().dot(s.n_L), 1.0, 1e-12);
+      break;
+    }
+    case Primitive::Sphere:
+      EXPECT_NEAR(x.norm(), r, 1e-12);
+      EXPECT_NEAR(x.normalized().dot(s.n_L), 1.0, 1e-12);
+      break;
+  }
+}
+
+TEST(ContactLocator, SamplesLieOnEachPrimitivesSurfaceWithOutwardNormalsAtTheRequestedDensity) {
+  const double spacing = 0.02;
+  const Primitive shapes[] = {{Primitive::Box, Vector3d(0.3, 0.1, 0.05)},
+                              {Primitive::Cylinder, Vector3d(0.04, 0.39, 0)},
+                              {Primitive::Capsule, Vector3d(0.05, 0.2, 0)},
+                              {Primitive::Sphere, Vector3d(0.07, 0, 0)}};
+  for (const Primitive& p : shapes) {
+    SCOPED_TRACE(static_cast<int>(p.kind));
+    const auto samples = haptel::stages::sample_surface(p, spacing);
+    for (const auto& s : samples) expect_on_surface(p, s);
+    // One sample per ~spacing² of area: within a factor 2 either way (cells round up on short edges).
+    const double expected = area(p) / (spacing * spacing);
+    EXPECT_GT(static_cast<double>(samples.size()), 0.5 * expected);
+    EXPECT_LT(static_cast<double>(samples.size()), 2.0 * expected);
+    // Evenly spread: the centroid of a closed symmetric surface's samples is its centre.
+    Vector3d mean = Vector3d::Zero();
+    for (const auto& s : samples) mean += s.p_L;
+    EXPECT_LT((mean / static_cast<double>(samples.size())).norm(), 0.1 * spacing);
+  }
+  EXPECT_THROW(haptel::stages::sample_surface(shapes[0], 0.0), std::invalid_argument);
+}
+
+TEST(ContactLocator, InsideTellsInteriorPointsFromSurfaceAndOutsidePoints) {
+  const Primitive cyl{Primitive::Cylinder, Vector3d(0.05, 0.2, 0)};
+  EXPECT_TRUE(haptel::stages::inside(cyl, Vector3d(0.02, 0.0, 0.05), 1e-3));
+  EXPECT_FALSE(haptel::stages::inside(cyl, Vector3d(0.05, 0.0, 0.0), 1e-3));  // on the mantle
+  EXPECT_FALSE(haptel::stages::inside(cyl, Vector3d(0.0, 0.0, 0.11), 1e-3));  // beyond a cap
+  const Primitive box{Primitive::Box, Vector3d(0.2, 0.1, 0.1)};
+  EXPECT_TRUE(haptel::stages::inside(box, Vector3d(0.09, 0.0, 0.0), 1e-3));
+  EXPECT_FALSE(haptel::stages::inside(box, Vector3d(0.0995, 0.0, 0.0), 1e-3));  // within the margin
+  const Primitive sphere{Primitive::Sphere, Vector3d(0.1, 0, 0)};
+  EXPECT_TRUE(haptel::stages::inside(sphere, Vector3d(0.05, 0.05, 0.05), 1e-3));
+  EXPECT_FALSE(haptel::stages::inside(sphere, Vector3d(0.1, 0.01, 0.0), 1e-3));
+}
+
+struct Ur5 {
+  haptel::model::RobotModel model{ur5_spec()};
+  ContactLocatorConfig config;
+  ContactLocator locator = haptel::stages::make_contact_locator(model, config);
+
+  // τ of force f_B at point p_L of link `link` by virtual work: τ_i = f · ∂p/∂q_i (central differences).
+  Vector6 torques(const Vector6& q, int link, const Vector3d& p_L, const Vector3d& f_B) const {
+    std::vector<Isometry3d> plus, minus;
+    Vector6 tau;
+    const double h = 1e-6;
+    for (int i = 0; i < 6; ++i) {
+      Vector6 dq = Vector6::Zero();
+      dq[i] = h;
+      model.link_poses(q + dq, plus);
+      model.link_poses(q - dq, minus);
+      const Vector3d dp = (plus[static_cast<std::size_t>(link)] * p_L - minus[static_cast<std::size_t>(link)] * p_L) / (2 * h);
+      tau[i] = f_B.dot(dp);
+    }
+    return tau;
+  }
+};
+
+TEST(ContactLocator, CandidatesCoverTheArmUpToTheSensorAndNothingTheSensorMeasures) {
+  Ur5 u;
+  const auto names = u.model.link_names();
+  for (int j = 1; j <= 6; ++j) {
+    ASSERT_FALSE(u.locator.candidates(j).empty()) << "joint " << j;
+    for (const auto& s : u.locator.candidates(j)) {
+      const auto& info = u.model.links()[static_cast<std::size_t>(s.link)];
+      EXPECT_NE(names[static_cast<std::size_t>(s.link)], "hand");
+      // The link moves with joint j and with no joint beyond it.
+      if (info.joint_index >= 0) {
+        EXPECT_EQ(info.joint_index + 1, j);
+      }
+    }
+  }
+  // The sensor's own housing is on the robot side of its measuring face: a joint-6 candidate.
+  bool housing = false;
+  for (const auto& s : u.locator.candidates(6)) housing = housing || names[static_cast<std::size_t>(s.link)] == "ft_sensor";
+  EXPECT_TRUE(housing);
+}
+
+// A push along the normal at a candidate point, 30 N, in random configurations. Links 5 and 6 carry at
+// least as many joint torques as a point force on a surface has unknowns (3 + 2): the contact is found
+// (point, magnitude, direction). Links 1-4 carry fewer, so several points explain τ_k; the force found
+// must still explain τ_k.
+TEST(ContactLocator, RecoversAHandPlacedNormalPushFromItsJointTorques) {
+  Ur5 u;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-2.5, 2.5);
+  std::vector<Isometry3d> T_B_L;
+  for (int joint = 1; joint <= 6; ++joint) {
+    SCOPED_TRACE("joint " + std::to_string(joint));
+    const auto& cands = u.locator.candidates(joint);
+    int located = 0, tried = 0;
+    double worst_fit = 0.0;
+    for (int trial = 0; trial < 40; ++trial) {
+      Vector6 q;
+      for (int i = 0; i < 6; ++i) q[i] = U(rng);
+      const SurfacePoint& c = cands[std::uniform_int_distribution<std::size_t>(0, cands.size() - 1)(rng)];
+      u.model.link_poses(q, T_B_L);
+      const Isometry3d& T = T_B_L[static_cast<std::size_t>(c.link)];
+      const Vector3d p_B = T * c.p_L;
+      const Vector3d f_B = -30.0 * (T.linear() * c.n_L);
+      const Vector6 tau = u.torques(q, c.link, c.p_L, f_B);
+      if (tau.cwiseAbs().maxCoeff() < 1.0) continue;  // a push the joints hardly feel
+      ++tried;
+      for (int i = joint; i < 6; ++i) ASSERT_NEAR(tau[i], 0.0, 1e-6);  // nothing beyond the contact's link
+      const Matrix6 J = u.model.jacobian(haptel::model::Frame::Tip, q);
+      const Vector3d p_E = u.model.pose(haptel::model::Frame::Tip, q).translation();
+      const auto r = u.locator.locate(joint, T_B_L, J, p_E, tau);
+      ASSERT_TRUE(r.found);
+      EXPECT_LT(r.n_B.dot(r.f_B), 0.0);  // a push
+      // The found force's torques, by the second method at the found point (on a link that moves with
+      // the true one: only joints 1..joint move either).
+      const Vector3d p_found_L = T.inverse(Eigen::Isometry) * r.p_B;
+      const Vector6 tau_found = u.torques(q, c.link, p_found_L, r.f_B);
+      worst_fit = std::max(worst_fit, (tau_found - tau).cwiseAbs().maxCoeff() / tau.cwiseAbs().maxCoeff());
+      if (joint >= 5) {
+        const bool exact = (r.p_B - p_B).norm() < 1e-9;
+        if (exact) {
+          ++located;
+          EXPECT_NEAR(r.f_B.norm(), 30.0, 2.0);  // the force prior (σ_f = 30 N) shrinks short levers' forces a little
+          EXPECT_GT(r.f_B.normalized().dot(f_B.normalized()), std::cos(2.0 * kPi / 180.0));
+        } else {
+          // Another candidate fitted as well (near-degenerate levers): a neighbour of the true point.
+          EXPECT_LT((r.p_B - p_B).norm(), 0.06);
+        }
+      }
+    }
+    // Every force found explains the joint torques (a sign or frame error would leave ~2x |τ|).
+    EXPECT_LT(worst_fit, 0.25);
+    if (joint >= 5) {
+      EXPECT_GE(tried, 30);
+      EXPECT_GE(located, tried * 3 / 4) << "the true point was found in " << located << " of " << tried;
+    }
+  }
+}
+
+TEST(ContactLocator, TheContactPointMapRefusesToRunWithoutALocator) {
+  haptel::stages::StaticEstimatorConfig config;
+  config.arm_wrench_map = haptel::stages::ArmWrenchMap::ContactPoint;
+  haptel::stages::StaticEstimator estimator(config);
+  haptel::stages::EstimatorInput in;
+  haptel::stages::ContactEstimate out;
+  out.tau_k = v6(5, 0, 0, 0, 0, 0);  // above joint 1's isolation threshold
+  EXPECT_THROW(estimator.finish_arm(in, out), std::logic_error);
+}
+
+}  // namespace
