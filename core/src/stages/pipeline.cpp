@@ -152,6 +152,7 @@ struct Pipeline::Impl {
     g_r = std::isfinite(s.g_r_measured) ? std::clamp(s.g_r_measured, 0.0, 1.0) : 0.0;
     bias_requested = false;
     have_v_cog = false;
+    have_a_cog = false;
     started = true;
   }
 
@@ -162,7 +163,9 @@ struct Pipeline::Impl {
   std::array<Vector3d, kJoints> cog_of_joint{};
   mutable std::vector<Isometry3d> link_poses;
   Vector3d v_cog_prev = Vector3d::Zero();  // hand_inertia: the hand CoG's velocity last cycle
+  Vector3d a_cog_prev = Vector3d::Zero();  // and its acceleration
   bool have_v_cog = false;
+  bool have_a_cog = false;
   PipelineConfig cfg;
   StaticEstimator estimator;
   MomentumObserver observer;
@@ -234,6 +237,7 @@ void Pipeline::cycle(const haptel_robot_state& s, const haptel_hand_sample& hand
 
   if (!m.started) m.start(s);
   m.kinematics(in.q, in);
+  double hand_inertia_band_N = 0.0;
   if (m.cfg.estimation.hand_inertia) {
     // The CoG's velocity from this cycle's Jacobian, its acceleration by a backward difference (q̈ is
     // not measured; over 8 ms the difference is the period's mean acceleration).
@@ -241,6 +245,13 @@ void Pipeline::cycle(const haptel_robot_state& s, const haptel_hand_sample& hand
     const Vector3d w = in.J_B_S.bottomRows<3>() * in.qd;
     const Vector3d v_cog = in.J_B_S.topRows<3>() * in.qd + w.cross(r_B);
     in.a_cog_B = m.have_v_cog && dt > 0.0 ? Vector3d((v_cog - m.v_cog_prev) / dt) : Vector3d::Zero();
+    // The sensor reads the hand's load at the sample; the difference gives the period's mean
+    // acceleration. Where the acceleration changes from one period to the next (a sudden stop's brake
+    // begins or ends between two samples, and the soft wrist swings with it) the two can differ by up to
+    // that change: m_H |Δa| of the hand's reading is the compensation's own error, not a contact.
+    hand_inertia_band_N = m.have_a_cog ? m.cfg.estimation.hand_mass * (in.a_cog_B - m.a_cog_prev).norm() : 0.0;
+    m.a_cog_prev = in.a_cog_B;
+    m.have_a_cog = m.have_v_cog;
     m.v_cog_prev = v_cog;
     m.have_v_cog = in.qd.allFinite();
   }
@@ -266,6 +277,14 @@ void Pipeline::cycle(const haptel_robot_state& s, const haptel_hand_sample& hand
     for (int i = 0; i < kJoints; ++i)
       est.tau_k[i] = std::copysign(std::max(0.0, std::abs(est.tau_k[i]) - band[i]), est.tau_k[i]);
     m.estimator.finish_arm(in, est);
+  }
+
+  if (hand_inertia_band_N > 0.0) {
+    // The hand's contact force less what the inertia compensation cannot vouch for (see above).
+    const double f = est.w_w_S.head<3>().norm();
+    const double keep = f > hand_inertia_band_N ? (f - hand_inertia_band_N) / f : 0.0;
+    est.w_w_S.head<3>() *= keep;
+    est.w_w_E.head<3>() *= keep;
   }
 
   // ---- haptic map (Eq. 14) ----

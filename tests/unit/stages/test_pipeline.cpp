@@ -203,6 +203,61 @@ TEST_F(PipelineUr5, Fig6WithTheMomentumObserver) {
   run_fig6(model, values, true);
 }
 
+// Eq. 8 with the hand's inertia (estimation.hand_inertia): the acceleration is the period's mean from a
+// difference of velocities, while the sensor reads the load at the sample. A sudden stop between two
+// samples makes them differ by up to m_H |Δa| for a cycle (the soft wrist swings): the hand channel must
+// not call that a contact, and a real contact while the motion is steady must still read in full.
+TEST_F(PipelineUr5, HandInertiaCompensationDoesNotCallTheStopTransientAContact) {
+  values.set("estimation.hand_inertia", "true");
+  Fig6 fig(model);
+  Pipeline dut(values, model);
+  const haptel_hand_sample h = idle_hand();
+  const double dt = 0.008, m_H = model.hand_mass_kg();
+  Vector6 qd = Vector6::Zero();
+  qd[0] = 0.6;  // the base joint at 0.6 rad/s: the hand's CoG moves at ~0.3 m/s
+  const Vector3d cog_B = model.pose(Frame::Tip, fig.q) * model.hand_cog_E();
+  const Matrix6 J = model.jacobian(Frame::Tip, fig.q);
+  const Vector3d r = cog_B - model.pose(Frame::Tip, fig.q).translation();
+  const Vector3d v_cog = J.topRows<3>() * qd + (J.bottomRows<3>() * qd).cross(r);
+  // The stop's mean deceleration over one period, and the load it puts on the sensor.
+  const Vector3d a_stop = -v_cog / dt;
+  ASSERT_GT(m_H * a_stop.norm(), 2 * 5.0);  // the transient below exceeds the 5 N threshold
+  auto cycle = [&](const Loads& l, const Vector6& qd_now, CycleResult& out, LogRow& row) {
+    haptel_robot_state st = fig.state(l);
+    for (int i = 0; i < 6; ++i) st.qd[i] = qd_now[i];
+    row.clear();
+    dut.cycle(st, h, dt, out, row);
+  };
+  CycleResult out;
+  LogRow row;
+  dut.start(fig.state(Loads{}));
+  for (int k = 0; k < 20; ++k) cycle(Loads{}, qd, out, row);  // steady motion, nothing touching
+  EXPECT_FALSE(out.haptics.forearm_active);
+  // Steady motion with a 9 N push on the palm: read in full (no acceleration change, no allowance).
+  Loads push;
+  push.fh_B = {0, 0, -9};
+  for (int k = 0; k < 3; ++k) cycle(push, qd, out, row);
+  EXPECT_TRUE(out.haptics.forearm_active);
+  EXPECT_NEAR(Vector3d(row[col::ww], row[col::ww + 1], row[col::ww + 2]).norm(), 9.0, 1e-6);
+  for (int k = 0; k < 3; ++k) cycle(Loads{}, qd, out, row);
+  EXPECT_FALSE(out.haptics.forearm_active);
+  // The stop: the sensor carries the hand's inertial load of the mean deceleration (compensated) ...
+  Loads braking;
+  braking.fh_B = -m_H * a_stop;
+  cycle(braking, Vector6::Zero(), out, row);
+  EXPECT_FALSE(out.haptics.forearm_active);
+  // ... then, at rest, a swing load of 70 % of m_H |Δa| for one sample: no contact.
+  Loads swing;
+  swing.fh_B = -0.7 * m_H * a_stop;
+  cycle(swing, Vector6::Zero(), out, row);
+  EXPECT_FALSE(out.haptics.forearm_active) << "hand force read " << Vector3d(row[col::ww], row[col::ww + 1], row[col::ww + 2]).norm();
+  // Back at rest the allowance is gone: the same 9 N push reads in full again.
+  cycle(Loads{}, Vector6::Zero(), out, row);
+  cycle(push, Vector6::Zero(), out, row);
+  EXPECT_TRUE(out.haptics.forearm_active);
+  EXPECT_NEAR(Vector3d(row[col::ww], row[col::ww + 1], row[col::ww + 2]).norm(), 9.0, 1e-6);
+}
+
 // ur5.urdf has T_S_E = I; the code must not rely on it. The same experiment with the hand frame turned
 // and offset from the sensor (the model's own sensor Jacobian and poses synthesise the data).
 TEST(PipelineOffsetHand, Fig6HoldsWhenTheHandFrameIsNotTheSensorFrame) {
