@@ -3,6 +3,7 @@
 // exactly the single run's result. Accuracy is the benchmark's business, not this test's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "bench/episode_plan.hpp"
 #include "model/robot_model.hpp"
 #include "scene.hpp"
+#include "truth/contact_world.hpp"
 #include "truth/geometry_sources.hpp"
 
 using namespace haptel::bench;
@@ -99,6 +101,54 @@ TEST(EpisodePlanner, PlansAreDeterministicAndWithinTheIssuesRanges) {
   EXPECT_GT(kinds[2], 0);
   EXPECT_GT(stops, 0);
   EXPECT_GT(forces, 0);
+}
+
+// An obstacle stands in the scene from the first cycle, so nothing but its approach may come near it:
+// the start pose (where the sensor's bias is taken) and any motion before the approach stay clear.
+// Measured against the planner's own geometry (the URDF's collision shapes) with FCL.
+TEST(EpisodePlanner, AnObstacleIsReachedOnlyByItsApproach) {
+  const auto model = make_model();
+  const auto shapes = haptel::truth::robot_shapes_from_urdf(HAPTEL_UR5_URDF, model.link_names());
+  const auto table = haptel::truth::scene_shapes_from_file("").front();
+  PlannerSettings settings;
+  EpisodePlanner planner(model, shapes, table, settings);
+  const int n_links = static_cast<int>(model.link_names().size());
+  int checked = 0;
+  std::vector<Eigen::Isometry3d> T_B_L;
+  std::vector<haptel::truth::LinkContacts> out;
+  // Episodes 540-699 of seed 1 hold two whose start pose the planner once put inside the box.
+  for (int i = 540; i < 700; ++i) {
+    const EpisodePlan p = planner.plan(1, i);
+    if (p.kind != EpisodeKind::Obstacle) continue;
+    ASSERT_EQ(p.obstacles.size(), 1u);
+    haptel::truth::SceneShape box;
+    box.name = "obstacle";
+    box.primitive = {haptel::truth::Primitive::Box, p.obstacles[0].size};
+    box.T_B_O = p.obstacles[0].T_B_O;
+    haptel::truth::ContactWorld world(shapes, {box}, n_links, haptel::truth::WorldOptions{});
+    auto distance = [&](const Vector6& q) {
+      model.link_poses(q, T_B_L);
+      world.query(T_B_L, out);
+      double d = 1e9;
+      for (const auto& l : out) d = std::min(d, l.min_distance);
+      return d;
+    };
+    double first_near = -1.0;
+    for (double t = 0.0; t <= p.duration_s && first_near < 0.0; t += 0.5 * settings.period_s)
+      if (distance(p.position(t)) < 0.5 * settings.clearance_m) first_near = t;
+    ASSERT_GT(first_near, 0.0) << "episode " << i << ": the start pose is within reach of the obstacle";
+    // The move under way when the arm first comes near the box is the one that presses into it.
+    const Move* approach = nullptr;
+    for (const auto& m : p.moves)
+      if (first_near >= m.t0 && first_near <= m.end()) approach = &m;
+    ASSERT_NE(approach, nullptr) << "episode " << i << ": near the obstacle while holding still";
+    EXPECT_LT(distance(approach->qb), 0.0) << "episode " << i << ": a move other than the approach reaches the box";
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+  // Another draw for the same index is another plan, and deterministic.
+  EXPECT_NE(scene_yaml(planner.plan(1, 3, 1), table), scene_yaml(planner.plan(1, 3), table));
+  EXPECT_EQ(scene_yaml(planner.plan(1, 3, 1), table), scene_yaml(planner.plan(1, 3, 1), table));
 }
 
 TEST(ContactBench, SmallRunCountsAddUp) {

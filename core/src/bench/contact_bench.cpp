@@ -215,8 +215,28 @@ class Worker {
   }
 
  private:
+  // The planner checks its poses against the URDF's collision shapes; the simulated soft hand's fingers
+  // reach beyond them, so a plan can start with a finger on an obstacle. The sensor's bias is taken at
+  // the start and must be taken unloaded (Sec. III-B.1), so such an episode is drawn again (another plan
+  // for the same index: shards and single runs still agree).
+  struct StartsInContact {};
+  static constexpr int kMaxRedraws = 20;
+
   EpisodeResult episode(int index) {
-    const EpisodePlan plan = planner_.plan(s_.opt.seed, index);
+    for (int attempt = 0; attempt <= kMaxRedraws; ++attempt) {
+      try {
+        EpisodeResult r = run_plan(planner_.plan(s_.opt.seed, index, attempt));
+        r.redraws = attempt;
+        return r;
+      } catch (const StartsInContact&) {
+      }
+    }
+    throw BenchError("every plan drawn for this episode starts in contact in the simulation (" +
+                     std::to_string(kMaxRedraws + 1) + " tried)");
+  }
+
+  EpisodeResult run_plan(const EpisodePlan& plan) {
+    const int index = plan.index;
     const std::string scene_path = (fs::path(s_.tmp_dir) / ("episode_" + std::to_string(index) + ".yaml")).string();
     {
       std::ofstream f(scene_path);
@@ -288,6 +308,7 @@ class Worker {
         break;
       }
       const uint32_t nc = backend.true_contacts(contacts.data(), static_cast<uint32_t>(contacts.size()));
+      if (k == 0 && nc > 0) throw StartsInContact{};
       const Vector6 q = Eigen::Map<const Vector6>(state.q);
       truth.update(q, std::span<const haptel_true_contact>(contacts.data(), nc));
       truth_series.push_back(truth_cycle(plan, truth, contacts.data(), nc, q, t));

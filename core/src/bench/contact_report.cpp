@@ -136,6 +136,7 @@ std::string raw_json(const ContactBenchRun& run) {
                         {"protective_stop", ep.protective_stop},
                         {"stop_detail", ep.stop_detail},
                         {"geometry_disagreements", ep.geometry_disagreements},
+                        {"redraws", ep.redraws},
                         {"events", events},
                         {"estimators", ests}});
   }
@@ -179,6 +180,7 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
       ep.index = je.at("index"), ep.kind = je.at("kind"), ep.cycles = je.at("cycles"), ep.cycles_scored = je.at("cycles_scored");
       ep.period_s = je.at("period_s"), ep.protective_stop = je.at("protective_stop"), ep.stop_detail = je.at("stop_detail");
       ep.geometry_disagreements = je.at("geometry_disagreements");
+      ep.redraws = je.value("redraws", 0);
       for (const auto& v : je.at("events")) {
         TruthEvent ev;
         ev.channel = v.at(0), ev.begin = v.at(1), ev.end = v.at(2), ev.peak_N = v.at(3), ev.joint = v.at(4), ev.scripted = v.at(5);
@@ -244,7 +246,7 @@ std::string metrics_json(const ContactBenchRun& run) {
 std::string details_json(const ContactBenchRun& run) {
   const auto metrics = all_metrics(run);
   std::map<std::string, int> kinds;
-  int64_t cycles = 0, disagree = 0, stops = 0;
+  int64_t cycles = 0, disagree = 0, stops = 0, redrawn = 0;
   double sim_s = 0;
   for (const auto& ep : run.episodes) {
     ++kinds[ep.kind];
@@ -252,6 +254,7 @@ std::string details_json(const ContactBenchRun& run) {
     disagree += ep.geometry_disagreements;
     sim_s += static_cast<double>(ep.cycles) * ep.period_s;
     if (ep.protective_stop) ++stops;
+    if (ep.redraws > 0) ++redrawn;
   }
   ordered_json est = ordered_json::object();
   for (std::size_t e = 0; e < run.estimators.size(); ++e) {
@@ -294,6 +297,7 @@ std::string details_json(const ContactBenchRun& run) {
                        {"cycles_scored", cycles},
                        {"episode_kinds", kinds_j},
                        {"protective_stops", stops},
+                       {"redrawn_episodes", redrawn},
                        {"geometry_disagreement_cycles", disagree},
                        {"settings", run.settings},
                        {"calibration", calibration_json(run)},
@@ -332,11 +336,12 @@ std::string events_csv(const ContactBenchRun& run) {
 std::string metrics_markdown(const ContactBenchRun& run) {
   const auto metrics = all_metrics(run);
   std::map<std::string, int> kinds;
-  int64_t stops = 0, disagree = 0, cycles = 0;
+  int64_t stops = 0, disagree = 0, cycles = 0, redrawn = 0;
   double sim_s = 0;
   for (const auto& ep : run.episodes) {
     ++kinds[ep.kind];
     if (ep.protective_stop) ++stops;
+    if (ep.redraws > 0) ++redrawn;
     disagree += ep.geometry_disagreements;
     cycles += ep.cycles_scored;
     sim_s += static_cast<double>(ep.cycles) * ep.period_s;
@@ -347,7 +352,8 @@ std::string metrics_markdown(const ContactBenchRun& run) {
      << ", wall " << fixed(run.wall_s, 1) << " s (" << run.machine << "), simulated " << fixed(sim_s, 0) << " s, " << cycles
      << " scored cycles. Kinds:";
   for (const auto& [k, n] : kinds) md << " " << k << " " << n << ";";
-  md << " protective stops " << stops << "; cycles where FCL and the simulation's contacts disagree on a channel "
+  md << " protective stops " << stops << "; re-drawn because the simulation started in contact " << redrawn
+     << "; cycles where FCL and the simulation's contacts disagree on a channel "
      << disagree << ".\n\nEstimators' joint model: " << run.calibration_source;
   for (const auto& [k, v] : run.calibration) md << "; " << k << " = " << v;
   md << ".\n\n";

@@ -117,6 +117,7 @@ struct EpisodeResult {
   bool protective_stop = false;
   std::string stop_detail;
   int64_t geometry_disagreements = 0;  // scored cycles where TruthCycle::geometry_agrees is false
+  int redraws = 0;  // plans drawn again for this index because the simulation started in contact
   std::vector<TruthEvent> events;
   std::vector<EstimatorCounts> estimators;  // in the run's estimator order
 };

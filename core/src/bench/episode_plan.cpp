@@ -531,6 +531,12 @@ struct EpisodePlanner::Impl {
         }
       }
       if (s_touch < 0.15 || s_touch > 0.9) continue;
+      // The box stands in the scene from the first cycle: the start pose and any motion before the
+      // approach must stay clear of it too (the sensor's bias is taken at the start, unloaded).
+      bool before_clear = true;
+      for (double tau = 0.0; tau <= t && before_clear; tau += 0.5 * cfg.period_s)
+        before_clear = clearance(*obstacle_world, plan.position(tau)) >= 0.5 * cfg.clearance_m;
+      if (!before_clear) continue;
       const double depth = rng.uniform(cfg.depth_min_m, cfg.depth_max_m);
       double s_press = -1.0;
       for (double s = s_touch; s <= 1.0; s += 0.5 / n)
@@ -573,9 +579,10 @@ EpisodePlanner::~EpisodePlanner() = default;
 
 const PlannerSettings& EpisodePlanner::settings() const { return impl_->cfg; }
 
-EpisodePlan EpisodePlanner::plan(uint64_t seed, int index) const {
+EpisodePlan EpisodePlanner::plan(uint64_t seed, int index, int attempt) const {
   const Impl& p = *impl_;
-  Rng rng(splitmix64(seed) ^ splitmix64(0xC0A7AC7ull + static_cast<uint64_t>(index)));
+  Rng rng(splitmix64(seed) ^ splitmix64(0xC0A7AC7ull + static_cast<uint64_t>(index)) ^
+          (attempt > 0 ? splitmix64(0xA77E3D7ull + static_cast<uint64_t>(attempt)) : 0ull));
   EpisodePlan plan;
   plan.index = index;
   plan.seed = seed;
@@ -585,10 +592,10 @@ EpisodePlan EpisodePlanner::plan(uint64_t seed, int index) const {
   plan.kind = u < p.cfg.share_scripted ? EpisodeKind::Scripted
               : u < p.cfg.share_scripted + p.cfg.share_obstacle ? EpisodeKind::Obstacle
                                                                 : EpisodeKind::Free;
-  for (int attempt = 0;; ++attempt) {
+  for (int draw = 0;; ++draw) {
     plan.q0 = p.random_config(rng);
     if (p.config_ok(*p.table_world, plan.q0)) break;
-    if (attempt > 2000) throw std::runtime_error("bench: no valid start configuration found");
+    if (draw > 2000) throw std::runtime_error("bench: no valid start configuration found");
   }
   double t = plan.warmup_s;
   Vector6 q = plan.q0;

@@ -123,7 +123,9 @@ class EpisodePlanner {
   EpisodePlanner(const EpisodePlanner&) = delete;
   EpisodePlanner& operator=(const EpisodePlanner&) = delete;
 
-  EpisodePlan plan(uint64_t seed, int index) const;
+  // Episode `index` of the sweep `seed`; `attempt` > 0 draws another plan for the same index (the runner
+  // re-draws an episode whose simulation starts in contact, see contact_bench.cpp).
+  EpisodePlan plan(uint64_t seed, int index, int attempt = 0) const;
   const PlannerSettings& settings() const;
 
  private:
