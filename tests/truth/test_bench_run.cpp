@@ -45,14 +45,20 @@ haptel::model::RobotModel make_model() {
   return haptel::model::RobotModel(spec);
 }
 
+// The planner on the UR5 and the default table, with the default settings.
+struct PlannerSetup {
+  haptel::model::RobotModel model = make_model();
+  std::vector<haptel::truth::RobotShape> shapes = haptel::truth::robot_shapes_from_urdf(HAPTEL_UR5_URDF, model.link_names());
+  haptel::truth::SceneShape table = haptel::truth::scene_shapes_from_file("").front();
+  PlannerSettings settings;
+  EpisodePlanner planner{model, shapes, table, settings};
+};
+
 }  // namespace
 
 TEST(EpisodePlanner, PlansAreDeterministicAndWithinTheIssuesRanges) {
-  const auto model = make_model();
-  const auto shapes = haptel::truth::robot_shapes_from_urdf(HAPTEL_UR5_URDF, model.link_names());
-  const auto table = haptel::truth::scene_shapes_from_file("").front();
-  PlannerSettings settings;
-  EpisodePlanner planner(model, shapes, table, settings);
+  const PlannerSetup ps;
+  const auto& [model, shapes, table, settings, planner] = ps;
   EpisodePlanner again(model, shapes, table, settings);
   int kinds[3] = {0, 0, 0};
   int stops = 0, forces = 0;
@@ -107,11 +113,8 @@ TEST(EpisodePlanner, PlansAreDeterministicAndWithinTheIssuesRanges) {
 // the start pose (where the sensor's bias is taken) and any motion before the approach stay clear.
 // Measured against the planner's own geometry (the URDF's collision shapes) with FCL.
 TEST(EpisodePlanner, AnObstacleIsReachedOnlyByItsApproach) {
-  const auto model = make_model();
-  const auto shapes = haptel::truth::robot_shapes_from_urdf(HAPTEL_UR5_URDF, model.link_names());
-  const auto table = haptel::truth::scene_shapes_from_file("").front();
-  PlannerSettings settings;
-  EpisodePlanner planner(model, shapes, table, settings);
+  const PlannerSetup ps;
+  const auto& [model, shapes, table, settings, planner] = ps;
   const int n_links = static_cast<int>(model.link_names().size());
   int checked = 0;
   std::vector<Eigen::Isometry3d> T_B_L;
