@@ -175,15 +175,13 @@ LocatedContact ContactLocator::locate(int joint, const std::vector<Isometry3d>& 
     double tau_sq = 0.0;
     for (int i = 0; i < joint; ++i) {
       const double w = 1.0 / config_.torque_sigma_Nm[i];
-      // Row i of the point's linear Jacobian: z_i × (p − o_i) = z_i × (p_E − o_i) + z_i × (p − p_E).
-      const Vector3d a = w * (J_B_E.block<3, 1>(0, i) + J_B_E.block<3, 1>(3, i).cross(r));
+      const Vector3d a = w * point_jacobian_column(J_B_E, i, r);
       M += a * a.transpose();
       b += a * (w * tau_k[i]);
       tau_sq += w * w * tau_k[i] * tau_k[i];
     }
     const Vector3d f = M.ldlt().solve(b);
     if (!(n.dot(f) < 0.0)) continue;  // the environment pushes on the robot, it never pulls
-    ++out.candidates;
     // |W(Af − τ)|² + β|f_t|² + γ|f|² at the minimum equals |Wτ|² − bᵀf.
     const double cost = tau_sq - b.dot(f);
     if (cost < best) {

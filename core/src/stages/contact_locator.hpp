@@ -54,7 +54,6 @@ struct LocatedContact {
   Vector3d f_B = Vector3d::Zero();  // N, the contact force on the robot, in B
   Vector3d p_B = Vector3d::Zero();  // m, the located contact point, in B
   Vector3d n_B = Vector3d::Zero();  // its outward normal
-  int candidates = 0;        // candidates with a pushing force
 };
 
 class ContactLocator {
@@ -72,7 +71,6 @@ class ContactLocator {
                         const Vector6& tau_k) const;
 
   const std::vector<SurfacePoint>& candidates(int joint) const;
-  const ContactLocatorConfig& config() const { return config_; }
 
  private:
   ContactLocatorConfig config_;

@@ -57,13 +57,11 @@ Vector6 arm_wrench(const Matrix6& J_B_E, const Matrix3d& R_B_E, const Vector6& t
 
 Vector6 link_contact_wrench(const Matrix6& J_B_E, const Isometry3d& T_B_E, const Vector3d& c_B, int joint,
                             const Vector6& tau_k, double damping) {
-  // Column i of c's linear Jacobian: z_i × (c − o_i) = z_i × (p_E − o_i) + z_i × (c − p_E).
   const Vector3d r = c_B - T_B_E.translation();
   Matrix3d A = Matrix3d::Zero();
   Vector3d b = Vector3d::Zero();
   for (int i = 0; i < joint; ++i) {
-    const Vector3d z = J_B_E.block<3, 1>(3, i);
-    const Vector3d col = J_B_E.block<3, 1>(0, i) + z.cross(r);
+    const Vector3d col = point_jacobian_column(J_B_E, i, r);
     A += col * col.transpose();
     b += col * tau_k[i];
   }

@@ -14,6 +14,12 @@ using Eigen::Isometry3d;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
+// Column i of the linear Jacobian of a point r_B away from E's origin, from E's geometric Jacobian
+// (linear rows first): z_i × (p − o_i) = z_i × (p_E − o_i) + z_i × (p − p_E).
+inline Vector3d point_jacobian_column(const Matrix6& J_B_E, int i, const Vector3d& r_B) {
+  return J_B_E.block<3, 1>(0, i) + J_B_E.block<3, 1>(3, i).cross(r_B);
+}
+
 // True when every coefficient is finite (no NaN, no inf).
 template <typename Derived>
 bool all_finite(const Eigen::MatrixBase<Derived>& x) {
