@@ -189,6 +189,26 @@ TEST(ContactBench, SmallRunCountsAddUp) {
     }
   }
   EXPECT_GT(events, 0);  // 24 episodes hold contacts
+  // Direction ceiling: counted over the truly active cycles only; where every contact is a scripted
+  // force, the simulation reports the force's own direction as the normal, so the true force must call
+  // for the normal's motor in every cycle (a sign or frame slip between the two would not).
+  int64_t ceiling_n = 0, scripted_n = 0;
+  for (const auto& ep : run.episodes) {
+    const auto& dc = ep.direction_ceiling;
+    const EstimatorCounts& c = ep.estimators.front();
+    EXPECT_LE(dc.arm_ok, dc.arm_n);
+    EXPECT_LE(dc.hand_ok, dc.hand_n);
+    EXPECT_LE(dc.arm_n, c.arm.tp + c.arm.fn);
+    EXPECT_LE(dc.hand_n, c.hand.tp + c.hand.fn);
+    ceiling_n += dc.arm_n + dc.hand_n;
+    if (ep.kind == "scripted") {
+      EXPECT_EQ(dc.arm_ok, dc.arm_n) << "episode " << ep.index;
+      EXPECT_EQ(dc.hand_ok, dc.hand_n) << "episode " << ep.index;
+      scripted_n += dc.arm_n + dc.hand_n;
+    }
+  }
+  EXPECT_GT(ceiling_n, 0);
+  EXPECT_GT(scripted_n, 0);
   for (std::size_t e = 0; e < run.estimators.size(); ++e) {
     const EstimatorMetrics m = compute_metrics(run.episodes, e, run.scoring);
     int64_t total = 0;

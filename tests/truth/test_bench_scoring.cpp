@@ -166,6 +166,42 @@ TEST(BenchScoring, ChannelsBothAndDirectionWithTies) {
   EXPECT_NEAR(m.channel_accuracy, 1.0, 1e-12);
 }
 
+TEST(BenchScoring, DirectionCeilingScoresTheTrueForceAgainstTheTrueNormal) {
+  // Arm: the normal calls for +y (2) in every cycle; the true force leads with +y in 6 cycles, with +x
+  // in 2, with +y tied to -x in 1 (right), and 1 cycle is below the threshold (not scored), 1 has no
+  // called-for motor (normal along the tool axis) and 1 lies in the warm-up. Hand: one right cycle.
+  std::vector<TruthCycle> truth(12, quiet());
+  for (auto& t : truth) {
+    t.touch_arm = true;
+    t.f_arm = 20.0f;
+    t.arm_joint = 3;
+    t.motor_arm = 2;
+    t.motors_force_arm = 1u << 2;
+  }
+  truth[1].motors_force_arm = truth[2].motors_force_arm = 1u << 0;
+  truth[3].motors_force_arm = (1u << 2) | (1u << 1);
+  truth[4].f_arm = 4.0f;
+  truth[4].motors_force_arm = 0;
+  truth[5].motor_arm = -1;
+  truth[6].scored = false;
+  truth[6].motors_force_arm = 0;
+  truth[7].touch_hand = true;
+  truth[7].f_hand = 9.0f;
+  truth[7].motor_hand = 3;
+  truth[7].motors_force_hand = 1u << 3;
+  ScoringSettings s;
+  const EpisodeResult r = score_episode(0, "obstacle", kDt, truth, {std::vector<EstimatorCycle>(12, est(false, false))}, s);
+  EXPECT_EQ(r.direction_ceiling.arm_n, 9);
+  EXPECT_EQ(r.direction_ceiling.arm_ok, 7);
+  EXPECT_EQ(r.direction_ceiling.hand_n, 1);
+  EXPECT_EQ(r.direction_ceiling.hand_ok, 1);
+  const DirectionCeilingMetrics m = direction_ceiling({r, r});
+  EXPECT_NEAR(m.arm, 7.0 / 9.0, 1e-12);
+  EXPECT_NEAR(m.hand, 1.0, 1e-12);
+  EXPECT_NEAR(m.all, 16.0 / 20.0, 1e-12);
+  EXPECT_TRUE(std::isnan(direction_ceiling({}).all));
+}
+
 TEST(BenchScoring, EventsBelowThresholdAndGapsMerge) {
   // A 4 N touch is a contact (not contact-free) but not an event; a 12 N push with a 2-cycle dip
   // below the threshold is one event.
@@ -196,6 +232,8 @@ TEST(BenchScoring, Percentile) {
 TEST(BenchScoring, RawFileRoundTripsExactly) {
   std::vector<TruthCycle> truth(60, quiet());
   for (int k = 20; k < 40; ++k) truth[static_cast<std::size_t>(k)] = arm_push(17.3f, 5);
+  for (int k = 20; k < 30; ++k) truth[static_cast<std::size_t>(k)].motor_arm = 1;
+  for (int k = 20; k < 27; ++k) truth[static_cast<std::size_t>(k)].motors_force_arm = 1u << 1;
   std::vector<EstimatorCycle> e(60, est(false, false, 1.3f, 0.4f));
   for (int k = 22; k < 40; ++k) e[static_cast<std::size_t>(k)] = est(true, false, 15.1f);
   ContactBenchRun run;
@@ -209,6 +247,8 @@ TEST(BenchScoring, RawFileRoundTripsExactly) {
   const ContactBenchRun back = parse_raw_json(raw_json(run), "test");
   EXPECT_EQ(raw_json(back), raw_json(run));
   EXPECT_EQ(metrics_json(back), metrics_json(run));
+  EXPECT_EQ(details_json(back), details_json(run));
+  EXPECT_EQ(back.episodes.front().direction_ceiling.arm_ok, 7);
   EXPECT_THROW(parse_raw_json("{\"format\": \"other\"}", "test"), BenchError);
   EXPECT_THROW(parse_raw_json("not json", "test"), BenchError);
 }

@@ -183,8 +183,7 @@ class Worker {
       for (const auto& [key, value] : s.calibration) values_.back().set(key, value);
       for (const auto& [key, value] : s.opt.estimator_overrides) values_.back().set(key, value);
     }
-    axes_arm_ = stages::read_pipeline_config(values_.front()).haptic.upper_arm_axes;
-    axes_hand_ = stages::read_pipeline_config(values_.front()).haptic.forearm_axes;
+    haptic_ = stages::read_pipeline_config(values_.front()).haptic;
     // The ground truth's defaults, but distances are only needed near contact here (the benchmark scores
     // contacts, not clearances): a small cutoff keeps the narrowphase out of contact-free cycles.
     truth_config_ = truth::read_truth_config(truth::default_truth_values());
@@ -390,8 +389,15 @@ class Worker {
     const double thr = s_.opt.scoring.threshold_N;
     if (c.f_arm >= thr || c.f_hand >= thr) {
       const Eigen::Matrix3d R_E_B = model_.pose(model::Frame::Tip, q).linear().transpose();
-      if (c.f_arm >= thr) c.motor_arm = called_motor(R_E_B * s.n_arm_B, axes_arm_);
-      if (c.f_hand >= thr) c.motor_hand = called_motor(R_E_B * s.n_hand_B, axes_hand_);
+      // The true force through the map with no threshold: only which motor leads matters here.
+      if (c.f_arm >= thr) {
+        c.motor_arm = called_motor(R_E_B * s.n_arm_B, haptic_.upper_arm_axes);
+        c.motors_force_arm = strongest(stages::map_channel(R_E_B * s.f_arm_B, 0.0, haptic_.scale, haptic_.upper_arm_axes).motors);
+      }
+      if (c.f_hand >= thr) {
+        c.motor_hand = called_motor(R_E_B * s.n_hand_B, haptic_.forearm_axes);
+        c.motors_force_hand = strongest(stages::map_channel(R_E_B * s.f_hand_B, 0.0, haptic_.scale, haptic_.forearm_axes).motors);
+      }
     }
     c.geometry_agrees = !((c.f_arm >= thr && !s.geometric_arm && !c.scripted_arm) ||
                           (c.f_hand >= thr && !s.geometric_hand && !c.scripted_hand));
@@ -405,7 +411,7 @@ class Worker {
   std::vector<config::Values> values_;
   truth::TruthConfig truth_config_;
   std::vector<truth::RobotShape> robot_shapes_;
-  stages::MotorAxes axes_arm_{}, axes_hand_{};
+  stages::HapticMapConfig haptic_;
   std::vector<int> joint_of_link_;
 };
 

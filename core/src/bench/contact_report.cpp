@@ -137,6 +137,8 @@ std::string raw_json(const ContactBenchRun& run) {
                         {"stop_detail", ep.stop_detail},
                         {"geometry_disagreements", ep.geometry_disagreements},
                         {"redraws", ep.redraws},
+                        {"direction_ceiling", {ep.direction_ceiling.arm_ok, ep.direction_ceiling.arm_n,
+                                               ep.direction_ceiling.hand_ok, ep.direction_ceiling.hand_n}},
                         {"events", events},
                         {"estimators", ests}});
   }
@@ -181,6 +183,10 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
       ep.period_s = je.at("period_s"), ep.protective_stop = je.at("protective_stop"), ep.stop_detail = je.at("stop_detail");
       ep.geometry_disagreements = je.at("geometry_disagreements");
       ep.redraws = je.value("redraws", 0);
+      if (je.contains("direction_ceiling")) {
+        const auto& dc = je.at("direction_ceiling");
+        ep.direction_ceiling = {dc.at(0), dc.at(1), dc.at(2), dc.at(3)};
+      }
       for (const auto& v : je.at("events")) {
         TruthEvent ev;
         ev.channel = v.at(0), ev.begin = v.at(1), ev.end = v.at(2), ev.peak_N = v.at(3), ev.joint = v.at(4), ev.scripted = v.at(5);
@@ -245,6 +251,7 @@ std::string metrics_json(const ContactBenchRun& run) {
 
 std::string details_json(const ContactBenchRun& run) {
   const auto metrics = all_metrics(run);
+  const DirectionCeilingMetrics ceiling = direction_ceiling(run.episodes);
   std::map<std::string, int> kinds;
   int64_t cycles = 0, disagree = 0, stops = 0, redrawn = 0;
   double sim_s = 0;
@@ -299,6 +306,7 @@ std::string details_json(const ContactBenchRun& run) {
                        {"protective_stops", stops},
                        {"redrawn_episodes", redrawn},
                        {"geometry_disagreement_cycles", disagree},
+                       {"direction_ceiling", {{"all", num(ceiling.all)}, {"arm", num(ceiling.arm)}, {"hand", num(ceiling.hand)}}},
                        {"settings", run.settings},
                        {"calibration", calibration_json(run)},
                        {"estimators", est}};
@@ -403,6 +411,12 @@ std::string metrics_markdown(const ContactBenchRun& run) {
       s += (j ? " " : "") + std::to_string(m.detected_by_joint[j]) + "/" + std::to_string(m.events_by_joint[j]);
     return s;
   });
+  const DirectionCeilingMetrics ceiling = direction_ceiling(run.episodes);
+  md << "\nDirection ceiling: the true contact force itself, through the same haptic map, calls for the motor of "
+        "the true normal in "
+     << pct(ceiling.all) << " of the truly active cycles (arm " << pct(ceiling.arm) << " / hand " << pct(ceiling.hand)
+     << "): the most an estimator rendering the contact force (Eq. 14) can score; friction tilts the force off the "
+        "normal.\n";
   md << "\nConfusion (rows: truth, columns: estimate; none / arm / hand / both), cycles:\n\n";
   for (std::size_t e = 0; e < run.estimators.size(); ++e) {
     md << "- " << run.estimators[e] << ":";

@@ -69,6 +69,15 @@ EpisodeResult score_episode(int index, const std::string& kind, double period_s,
     if (scored(k)) {
       ++r.cycles_scored;
       if (!T(k).geometry_agrees) ++r.geometry_disagreements;
+      auto& dc = r.direction_ceiling;
+      if (active_arm(k) && T(k).motor_arm >= 0) {
+        ++dc.arm_n;
+        if ((T(k).motors_force_arm >> T(k).motor_arm) & 1u) ++dc.arm_ok;
+      }
+      if (active_hand(k) && T(k).motor_hand >= 0) {
+        ++dc.hand_n;
+        if ((T(k).motors_force_hand >> T(k).motor_hand) & 1u) ++dc.hand_ok;
+      }
     }
 
   // Ground-truth events per channel.
@@ -187,6 +196,19 @@ EpisodeResult score_episode(int index, const std::string& kind, double period_s,
     r.estimators.push_back(std::move(c));
   }
   return r;
+}
+
+DirectionCeilingMetrics direction_ceiling(const std::vector<EpisodeResult>& episodes) {
+  EpisodeResult::DirectionCeiling sum;
+  for (const auto& ep : episodes) {
+    sum.arm_ok += ep.direction_ceiling.arm_ok, sum.arm_n += ep.direction_ceiling.arm_n;
+    sum.hand_ok += ep.direction_ceiling.hand_ok, sum.hand_n += ep.direction_ceiling.hand_n;
+  }
+  DirectionCeilingMetrics m;
+  m.all = ratio(static_cast<double>(sum.arm_ok + sum.hand_ok), static_cast<double>(sum.arm_n + sum.hand_n));
+  m.arm = ratio(static_cast<double>(sum.arm_ok), static_cast<double>(sum.arm_n));
+  m.hand = ratio(static_cast<double>(sum.hand_ok), static_cast<double>(sum.hand_n));
+  return m;
 }
 
 double percentile(std::vector<double> sample, double p) {

@@ -33,6 +33,10 @@
 //    the same motor map; cycles whose normal has less than half of its length in the armband's plane
 //    (E's x-y; within 60° of the tool axis no motor is clearly called for, and friction decides where the
 //    measured force leans) are not scored.
+//    direction_ceiling (details.json, metrics.md; the same for every estimator): the same score for the
+//    true contact force itself, over every truly active cycle with a called-for motor — the most an
+//    estimator can reach that renders the contact force, as the paper's does (Eq. 14): friction tilts
+//    the force away from the normal.
 //  - noise floor: percentiles of the estimated |f| per channel over contact-free cycles (histogram of
 //    0.25 N bins), what the 5 N threshold has to stay above.
 #pragma once
@@ -68,6 +72,9 @@ struct TruthCycle {
   float tau_arm_max = 0;        // max_i |τ_i| of the true arm contacts' joint torques, N·m
   int arm_joint = 0;            // joint moving the most distal arm link in contact (1..6), 0 none
   int motor_arm = -1, motor_hand = -1;  // motor the true normal calls for (0..3), -1 none
+  // Strongest motor(s) the true contact force itself drives through the haptic map (mask as in
+  // EstimatorCycle): what an estimator that measured the force exactly would render.
+  unsigned motors_force_arm = 0, motors_force_hand = 0;
   bool geometry_agrees = true;  // FCL sees a contact on every channel that carries >= threshold force
 };
 
@@ -118,6 +125,11 @@ struct EpisodeResult {
   std::string stop_detail;
   int64_t geometry_disagreements = 0;  // scored cycles where TruthCycle::geometry_agrees is false
   int redraws = 0;  // plans drawn again for this index because the simulation started in contact
+  // Direction ceiling (truth only): over the truly active, direction-scored cycles of each channel, how
+  // often the true force's strongest motor is the one the true normal calls for.
+  struct DirectionCeiling {
+    int64_t arm_ok = 0, arm_n = 0, hand_ok = 0, hand_n = 0;
+  } direction_ceiling;
   std::vector<TruthEvent> events;
   std::vector<EstimatorCounts> estimators;  // in the run's estimator order
 };
@@ -155,6 +167,12 @@ struct EstimatorMetrics {
 // Metrics of estimator `e` over `episodes` (summed in the given order: pass them sorted by index).
 EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std::size_t e,
                                  const ScoringSettings& settings);
+
+// direction_ceiling over `episodes`: all, arm and hand shares (NaN where no cycle was scored).
+struct DirectionCeilingMetrics {
+  double all = 0, arm = 0, hand = 0;
+};
+DirectionCeilingMetrics direction_ceiling(const std::vector<EpisodeResult>& episodes);
 
 // p in [0, 1], linear interpolation between order statistics; NaN for an empty sample.
 double percentile(std::vector<double> sample, double p);
