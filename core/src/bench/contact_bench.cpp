@@ -415,19 +415,29 @@ class Worker {
   std::vector<int> joint_of_link_;
 };
 
+// The shortest text that reads back as exactly x: settings compare exactly across shards, and stay
+// readable (0.008, not 0.0080000000000000002).
+std::string shortest(double x) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
+}
+
 std::string settings_text(const ContactBenchOptions& o, const std::vector<std::pair<std::string, std::string>>& kv) {
   std::ostringstream s;
-  s << std::setprecision(17);
   const PlannerSettings& p = o.planner;
-  s << "planner: period " << p.period_s << " episode " << p.episode_s << " warmup " << p.warmup_s << " v " << p.ee_speed_min
-    << ".." << p.ee_speed_max << " approach " << p.approach_speed_max << " accel " << p.joint_accel_max << "/" << p.servo_accel
-    << " stops " << p.sudden_stop_share << " force " << p.force_min_N << ".." << p.force_max_N << " duration "
-    << p.force_duration_min_s << ".." << p.force_duration_max_s << " shares " << p.share_scripted << "/" << p.share_obstacle
-    << " depth " << p.depth_min_m << ".." << p.depth_max_m << " hold " << p.hold_min_s << ".." << p.hold_max_s << " torque "
-    << p.torque_share << " clearance " << p.clearance_m << "; ";
+  auto range = [](double lo, double hi) { return shortest(lo) + ".." + shortest(hi); };
+  s << "planner: period " << shortest(p.period_s) << " episode " << shortest(p.episode_s) << " warmup "
+    << shortest(p.warmup_s) << " v " << range(p.ee_speed_min, p.ee_speed_max) << " approach "
+    << shortest(p.approach_speed_max) << " accel " << shortest(p.joint_accel_max) << "/" << shortest(p.servo_accel)
+    << " stops " << shortest(p.sudden_stop_share) << " force " << range(p.force_min_N, p.force_max_N) << " duration "
+    << range(p.force_duration_min_s, p.force_duration_max_s) << " shares " << shortest(p.share_scripted) << "/"
+    << shortest(p.share_obstacle) << " depth " << range(p.depth_min_m, p.depth_max_m) << " hold "
+    << range(p.hold_min_s, p.hold_max_s) << " torque " << shortest(p.torque_share) << " clearance "
+    << shortest(p.clearance_m) << "; ";
   const ScoringSettings& c = o.scoring;
-  s << "scoring: threshold " << c.threshold_N << " strong " << c.strong_N << " gap " << c.event_gap_cycles << " settle "
-    << c.free_settle_s << "; backend " << o.backend << ":";
+  s << "scoring: threshold " << shortest(c.threshold_N) << " strong " << shortest(c.strong_N) << " gap "
+    << c.event_gap_cycles << " settle " << shortest(c.free_settle_s) << "; backend " << o.backend << ":";
   for (const auto& [k, v] : kv) s << " " << k << "=" << v;
   if (!o.estimator_overrides.empty()) s << "; estimators:";
   for (const auto& [k, v] : o.estimator_overrides) s << " " << k << "=" << v;
