@@ -158,38 +158,45 @@ const std::vector<SurfacePoint>& ContactLocator::candidates(int joint) const {
   return by_joint_.at(static_cast<std::size_t>(joint - 1));
 }
 
-LocatedContact ContactLocator::locate(int joint, const std::vector<Isometry3d>& T_B_L, const Matrix6& J_B_E,
-                                      const Vector3d& p_E_B, const Vector6& tau_k) const {
-  LocatedContact out;
+LocatedContacts ContactLocator::locate(int joint, const std::vector<Isometry3d>& T_B_L, const Matrix6& J_B_E,
+                                       const Vector3d& p_E_B, const Vector6& tau_k) const {
+  LocatedContacts out;
   if (joint < 1 || joint > kJoints) return out;
   const double beta = 1.0 / (config_.tangential_sigma_N * config_.tangential_sigma_N);
   const double gamma = 1.0 / (config_.force_sigma_N * config_.force_sigma_N);
-  double best = std::numeric_limits<double>::infinity();
-  for (const SurfacePoint& sp : candidates(joint)) {
-    const Isometry3d& T = T_B_L[static_cast<std::size_t>(sp.link)];
-    const Vector3d p = T * sp.p_L;
-    const Vector3d n = T.linear() * sp.n_L;
-    const Vector3d r = p - p_E_B;
-    Matrix3d M = beta * (Matrix3d::Identity() - n * n.transpose()) + gamma * Matrix3d::Identity();
-    Vector3d b = Vector3d::Zero();
-    double tau_sq = 0.0;
-    for (int i = 0; i < joint; ++i) {
-      const double w = 1.0 / config_.torque_sigma_Nm[i];
-      const Vector3d a = w * point_jacobian_column(J_B_E, i, r);
-      M += a * a.transpose();
-      b += a * (w * tau_k[i]);
-      tau_sq += w * w * tau_k[i] * tau_k[i];
-    }
-    const Vector3d f = M.ldlt().solve(b);
-    if (!(n.dot(f) < 0.0)) continue;  // the environment pushes on the robot, it never pulls
-    // |W(Af − τ)|² + β|f_t|² + γ|f|² at the minimum equals |Wτ|² − bᵀf.
-    const double cost = tau_sq - b.dot(f);
-    if (cost < best) {
-      best = cost;
-      out.found = true;
-      out.f_B = f;
-      out.p_B = p;
-      out.n_B = n;
+  Vector6 w;
+  double tau_sq = 0.0;  // |W τ|² over all six joints
+  for (int i = 0; i < kJoints; ++i) {
+    w[i] = 1.0 / config_.torque_sigma_Nm[i];
+    tau_sq += w[i] * w[i] * tau_k[i] * tau_k[i];
+  }
+  double best_on_link = std::numeric_limits<double>::infinity(), best = best_on_link;
+  for (int link_joint = joint; link_joint <= kJoints; ++link_joint) {
+    for (const SurfacePoint& sp : candidates(link_joint)) {
+      const Isometry3d& T = T_B_L[static_cast<std::size_t>(sp.link)];
+      const Vector3d p = T * sp.p_L;
+      const Vector3d n = T.linear() * sp.n_L;
+      const Vector3d r = p - p_E_B;
+      Matrix3d M = beta * (Matrix3d::Identity() - n * n.transpose()) + gamma * Matrix3d::Identity();
+      Vector3d b = Vector3d::Zero();
+      for (int i = 0; i < link_joint; ++i) {  // joints beyond the candidate's link feel nothing of it
+        const Vector3d a = w[i] * point_jacobian_column(J_B_E, i, r);
+        M += a * a.transpose();
+        b += a * (w[i] * tau_k[i]);
+      }
+      const Vector3d f = M.ldlt().solve(b);
+      if (!(n.dot(f) < 0.0)) continue;  // the environment pushes on the robot, it never pulls
+      // |W(Af − τ)|² + β|f_t|² + γ|f|² at the minimum equals |Wτ|² − bᵀf.
+      const double cost = tau_sq - b.dot(f);
+      const LocatedContact found{true, f, p, n, sp.link};
+      if (link_joint == joint && cost < best_on_link) {
+        best_on_link = cost;
+        out.on_isolated_link = found;
+      }
+      if (cost < best) {
+        best = cost;
+        out.beyond = found;
+      }
     }
   }
   return out;

@@ -11,12 +11,19 @@
 // the force best explaining τ_k that pushes mostly along the normal (σ_t, the tangential force's scale,
 // lets friction tilt it) and is of the size contacts have (σ_f: a point next to a joint axis would
 // explain any torque with an enormous force). Candidates whose force would pull (n · f ≥ 0) are
-// discarded: the environment only pushes. The estimate is the force of the candidate with the smallest minimum: on links 4-6, whose
-// torques outnumber a point force's unknowns, it is the contact; on links 1-3 several points explain
-// τ_k about equally, and the priors (a push along the normal, of ordinary size) pick among them. Measured
-// on the contact benchmark against the weighted mean over candidates (a likelihood over the surface): the
-// mean's magnitude, pulled up by candidates near a joint axis, raised five times as many false alarms for
-// no gain in recall or direction.
+// discarded: the environment only pushes. On links 4-6, whose torques outnumber a point force's unknowns,
+// the candidate with the smallest minimum is the contact; on links 1-3 several points explain τ_k about
+// equally, and the priors (a push along the normal, of ordinary size) pick among them. Measured on the
+// contact benchmark against the weighted mean over candidates (a likelihood over the surface): the mean's
+// magnitude, pulled up by candidates near a joint axis, raised five times as many false alarms for no
+// gain in recall or direction.
+//
+// Isolation bounds the contact's link from below only: a push on the wrist, whose own joints see it
+// through levers of a few centimetres, often stays under their thresholds while joint 2 sees it through
+// half a metre. So two candidates are kept: the best on the isolated link (the contact where τ_k says it
+// must be at least), and the best over that link and every link beyond it up to the sensor, each of them
+// fitted on all six joints' torques (a candidate predicts none beyond its own link, so a distal candidate
+// must also explain what the distal joints read, and a proximal one leaves it unexplained).
 #pragma once
 
 #include <vector>
@@ -54,6 +61,12 @@ struct LocatedContact {
   Vector3d f_B = Vector3d::Zero();  // N, the contact force on the robot, in B
   Vector3d p_B = Vector3d::Zero();  // m, the located contact point, in B
   Vector3d n_B = Vector3d::Zero();  // its outward normal
+  int link = -1;                    // its link (RobotModel::link_names() index)
+};
+
+struct LocatedContacts {
+  LocatedContact on_isolated_link;  // the best candidate on the links of the isolated joint
+  LocatedContact beyond;            // the best on those links and every arm link beyond them
 };
 
 class ContactLocator {
@@ -64,11 +77,11 @@ class ContactLocator {
   ContactLocator(const std::vector<model::LinkShape>& shapes, const std::vector<int>& joint_of_link,
                  const ContactLocatorConfig& config);
 
-  // The contact on the links of `joint` (1..6) explaining τ_k. T_B_L: every link's pose (link_poses()
-  // order); J_B_E and p_E_B: the end effector's Jacobian (columns v_i = z_i × (p_E − o_i), z_i) and
-  // position, from which every point's Jacobian follows.
-  LocatedContact locate(int joint, const std::vector<Isometry3d>& T_B_L, const Matrix6& J_B_E, const Vector3d& p_E_B,
-                        const Vector6& tau_k) const;
+  // The contacts explaining τ_k given the isolated `joint` (1..6), on its links and beyond (see above).
+  // T_B_L: every link's pose (link_poses() order); J_B_E and p_E_B: the end effector's Jacobian (columns
+  // v_i = z_i × (p_E − o_i), z_i) and position, from which every point's Jacobian follows.
+  LocatedContacts locate(int joint, const std::vector<Isometry3d>& T_B_L, const Matrix6& J_B_E, const Vector3d& p_E_B,
+                         const Vector6& tau_k) const;
 
   const std::vector<SurfacePoint>& candidates(int joint) const;
 

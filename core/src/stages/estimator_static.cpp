@@ -103,9 +103,16 @@ void StaticEstimator::finish_arm(const EstimatorInput& in, ContactEstimate& out)
   if (config_.arm_wrench_map == ArmWrenchMap::ContactPoint) {
     if (!in.locator || !in.T_B_L)
       throw std::logic_error("estimation.arm_wrench_map contact_point: the estimator was given no contact locator");
-    const LocatedContact c = in.locator->locate(joint, *in.T_B_L, in.J_B_E, in.T_B_E.translation(), out.tau_k);
-    if (c.found) {
-      out.w_k_E << in.T_B_E.linear().transpose() * c.f_B, Vector3d::Zero();
+    const LocatedContacts c = in.locator->locate(joint, *in.T_B_L, in.J_B_E, in.T_B_E.translation(), out.tau_k);
+    if (c.on_isolated_link.found) {
+      // The isolated link's magnitude (with the display threshold it decides whether the armband buzzes:
+      // the larger, conservative reading, for a proximal link's shorter levers need more force), the
+      // direction of the best candidate over every link it may be on. Measured on the contact benchmark:
+      // the direction agrees with the true normal 3-4 points more often than the isolated link's, with
+      // recall, latency and false alarms unchanged; the beyond candidate's magnitude too cut the arm
+      // force error by a quarter but lost 0.6 points of recall and doubled the median latency.
+      const Vector3d f_B = c.on_isolated_link.f_B.norm() * c.beyond.f_B.normalized();
+      out.w_k_E << in.T_B_E.linear().transpose() * f_B, Vector3d::Zero();
       return;
     }
   }

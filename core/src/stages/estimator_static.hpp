@@ -33,8 +33,10 @@
 //                   above its isolation threshold (nothing beyond the model's error to render).
 //  - contact_point (ours): as contact_link, but the force at the point of link j's collision surface
 //                   that best explains τ_k (stages/contact_locator.hpp), so its magnitude does not
-//                   depend on where the centre of mass happens to be; contact_link's force where no
-//                   candidate explains τ_k with a pushing force.
+//                   depend on where the centre of mass happens to be, turned to the direction of the
+//                   best point over link j and the links beyond it (isolation bounds the link from
+//                   below only); contact_link's force where no candidate explains τ_k with a pushing
+//                   force.
 // Bias: captured with the hand unloaded (at start-up and on demand): bias = w_S − w_g at that pose, so
 // sensor offsets and the hand model's error at that pose vanish.
 #pragma once

@@ -179,7 +179,7 @@ TEST(ContactLocator, RecoversAHandPlacedNormalPushFromItsJointTorques) {
       for (int i = joint; i < 6; ++i) ASSERT_NEAR(tau[i], 0.0, 1e-6);  // nothing beyond the contact's link
       const Matrix6 J = u.model.jacobian(haptel::model::Frame::Tip, q);
       const Vector3d p_E = u.model.pose(haptel::model::Frame::Tip, q).translation();
-      const auto r = u.locator.locate(joint, T_B_L, J, p_E, tau);
+      const auto r = u.locator.locate(joint, T_B_L, J, p_E, tau).on_isolated_link;
       ASSERT_TRUE(r.found);
       EXPECT_LT(r.n_B.dot(r.f_B), 0.0);  // a push
       // The found force's torques, by the second method at the found point (on a link that moves with
@@ -206,6 +206,79 @@ TEST(ContactLocator, RecoversAHandPlacedNormalPushFromItsJointTorques) {
       EXPECT_GE(located, tried * 3 / 4) << "the true point was found in " << located << " of " << tried;
     }
   }
+}
+
+// The same pushes on the wrist (links of joints 5 and 6), located as if only joint 2 had passed its
+// isolation threshold: the isolated link's candidate is on link 2, where the push is not; the best
+// candidate beyond it is, in most cases, the push (point, magnitude, direction), for the wrist joints'
+// torques rule out every proximal candidate; otherwise a force that explains the torques as well.
+TEST(ContactLocator, FindsAPushBeyondTheIsolatedLinkFromTheDistalJointsTorques) {
+  Ur5 u;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-2.5, 2.5);
+  std::vector<Isometry3d> T_B_L;
+  const auto& link2 = u.locator.candidates(2);
+  // The estimator, isolating joint 2 only (the wrist's thresholds out of reach).
+  haptel::stages::StaticEstimatorConfig config;
+  config.arm_wrench_map = haptel::stages::ArmWrenchMap::ContactPoint;
+  config.isolation_threshold = v6(0.5, 0.5, 1e9, 1e9, 1e9, 1e9);
+  haptel::stages::StaticEstimator estimator(config);
+  int rendered = 0;
+  for (int joint = 5; joint <= 6; ++joint) {
+    SCOPED_TRACE("joint " + std::to_string(joint));
+    const auto& cands = u.locator.candidates(joint);
+    int located = 0, tried = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      Vector6 q;
+      for (int i = 0; i < 6; ++i) q[i] = U(rng);
+      const SurfacePoint& c = cands[std::uniform_int_distribution<std::size_t>(0, cands.size() - 1)(rng)];
+      u.model.link_poses(q, T_B_L);
+      const Isometry3d& T = T_B_L[static_cast<std::size_t>(c.link)];
+      const Vector3d p_B = T * c.p_L;
+      const Vector3d f_B = -30.0 * (T.linear() * c.n_L);
+      const Vector6 tau = u.torques(q, c.link, c.p_L, f_B);
+      if (tau.cwiseAbs().maxCoeff() < 1.0) continue;
+      ++tried;
+      const Matrix6 J = u.model.jacobian(haptel::model::Frame::Tip, q);
+      const Vector3d p_E = u.model.pose(haptel::model::Frame::Tip, q).translation();
+      const auto r = u.locator.locate(2, T_B_L, J, p_E, tau);
+      ASSERT_TRUE(r.on_isolated_link.found);
+      ASSERT_TRUE(r.beyond.found);
+      EXPECT_TRUE(std::any_of(link2.begin(), link2.end(), [&](const SurfacePoint& s) { return s.link == r.on_isolated_link.link; }));
+      // What the contact_point map renders: the isolated link's magnitude along the beyond candidate's
+      // direction, in E.
+      if (std::abs(tau[1]) > 0.5) {
+        haptel::stages::EstimatorInput in;
+        in.J_B_E = J;
+        in.T_B_E = u.model.pose(haptel::model::Frame::Tip, q);
+        in.locator = &u.locator;
+        in.T_B_L = &T_B_L;
+        haptel::stages::ContactEstimate out;
+        out.tau_k = tau;
+        estimator.finish_arm(in, out);
+        ASSERT_EQ(out.isolation, 2);
+        const Vector3d f_E = out.w_k_E.head<3>();
+        EXPECT_NEAR(f_E.norm(), r.on_isolated_link.f_B.norm(), 1e-9);
+        EXPECT_GT(f_E.normalized().dot(in.T_B_E.linear().transpose() * r.beyond.f_B.normalized()), 1.0 - 1e-12);
+        EXPECT_EQ(out.w_k_E.tail<3>().norm(), 0.0);
+        ++rendered;
+      }
+      if ((r.beyond.p_B - p_B).norm() < 1e-9) {
+        ++located;
+        EXPECT_EQ(r.beyond.link, c.link);
+        EXPECT_NEAR(r.beyond.f_B.norm(), 30.0, 2.0);
+        EXPECT_GT(r.beyond.f_B.normalized().dot(f_B.normalized()), std::cos(2.0 * kPi / 180.0));
+      } else {
+        // Its torques by the second method, at the found point of the found link.
+        const Isometry3d& T_found = T_B_L[static_cast<std::size_t>(r.beyond.link)];
+        const Vector6 tau_found = u.torques(q, r.beyond.link, T_found.inverse(Eigen::Isometry) * r.beyond.p_B, r.beyond.f_B);
+        EXPECT_LT((tau_found - tau).cwiseAbs().maxCoeff(), 0.25 * tau.cwiseAbs().maxCoeff());
+      }
+    }
+    EXPECT_GE(tried, 30);
+    EXPECT_GE(located, tried * 3 / 4) << "the true point was found in " << located << " of " << tried;
+  }
+  EXPECT_GE(rendered, 20);
 }
 
 TEST(ContactLocator, TheContactPointMapRefusesToRunWithoutALocator) {
