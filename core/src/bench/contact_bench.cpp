@@ -74,8 +74,11 @@ config::Values estimator_values(const std::string& name) {
     // link's collision surface (not its end-effector equivalent, nor at the link's centre of mass as
     // contact_link puts it), and isolation thresholds at ~4x the calibrated joint model's residual RMS (about
     // 0.35 N·m on joints 1-3, 0.1 N·m on 4-6 once filtered) instead of the uncalibrated 2 / 0.5 N·m, and
-    // Eq. 8 compensating the hand's inertia as well as its weight.
+    // Eq. 8 compensating the hand's inertia as well as its weight, and the observer's gain at 100 1/s
+    // (10 ms): with its pulse guard (estimation.observer_pulse_accel) sudden stops no longer limit it;
+    // at 150 1/s the current noise on the wrist joints does (0.24 false alarms/min in smooth motion).
     v.set("estimation.estimator", "momentum_observer");
+    v.set("estimation.observer_gain", "100");
     v.set("estimation.arm_wrench_map", "contact_point");
     v.set("estimation.isolation_threshold", "1.5,1.5,1.5,0.4,0.4,0.4");
     v.set("estimation.hand_inertia", "true");

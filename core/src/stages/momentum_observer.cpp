@@ -1,6 +1,7 @@
 #include "stages/momentum_observer.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace haptel::stages {
 
@@ -36,6 +37,7 @@ void MomentumObserver::reset(const Vector6& p0) {
   r_.setZero();
   band_.setZero();
   a_prev_.setZero();
+  p_prev_ = p0;
   lagged_.setZero();
   lag_prev_.setZero();
   have_prev_ = false;
@@ -59,17 +61,24 @@ const Vector6& MomentumObserver::lag(const Vector6& x, double dt) {
 }
 
 const Vector6& MomentumObserver::update(const Vector6& p, const Vector6& tau, const Vector6& Ct_qd,
-                                        const Vector6& g, const Vector6& F, double dt) {
+                                        const Vector6& g, const Vector6& F, double dt, const Vector6& qd_change) {
   const double k = config_.gain;
   const Vector6 a = tau + Ct_qd - g - F;
   // The model part by the trapezoidal rule (its O(dt²) error would otherwise show up in r as
   // −(dt/2)·p̈ during fast motion); the residual's own feedback by backward Euler.
   const Vector6 a_step = have_prev_ ? Vector6(0.5 * (a + a_prev_)) : a;
   // r = K (p − p0 − (I + a_step dt + r dt))  =>  r (1 + K dt) = K (p − p0 − I − a_step dt).
+  // The period's momentum change beyond what the model and the previous residual explain: the new
+  // information r takes in, α of it per unit time.
+  const Vector6 unexplained = p - p_prev_ - (a_step + r_) * dt;
   r_ = (k / (1.0 + k * dt)) * (p - p0_ - integral_ - a_step * dt);
   integral_ += (a_step + r_) * dt;
   const double alpha = k * dt / (1.0 + k * dt);
   band_ = (1.0 - alpha) * band_ + (have_prev_ ? Vector6(alpha * (a - a_prev_).cwiseAbs()) : Vector6::Zero());
+  if (config_.pulse_accel > 0.0 && dt > 0.0)
+    for (int i = 0; i < kJoints; ++i)
+      if (std::abs(qd_change[i]) > config_.pulse_accel * dt) band_[i] += alpha * std::abs(unexplained[i]) / dt;
+  p_prev_ = p;
   a_prev_ = a;
   have_prev_ = true;
   return r_;

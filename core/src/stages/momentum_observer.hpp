@@ -26,6 +26,10 @@ namespace haptel::stages {
 
 struct MomentumObserverConfig {
   double gain = 50.0;  // K_O, 1/s: time constant 1/K_O = 20 ms
+  // rad/s²: a joint whose measured velocity changes faster than this within a period may have been
+  // braked by a torque pulse shorter than the period (a sudden stop from 0.1 rad/s at the UR's 40 rad/s²
+  // lasts 2.5 ms), which no current sample shows; see update(). 0: off.
+  double pulse_accel = 8.0;
 };
 
 // The dynamic terms the observer needs at one state.
@@ -46,9 +50,12 @@ class MomentumObserver {
 
   // Starts the integral: p(0) = p0, r = 0.
   void reset(const Vector6& p0);
-  // One sample, dt s after the previous one. Returns r (N·m).
+  // One sample, dt s after the previous one. Returns r (N·m). qd_change: the measured q̇ minus the
+  // previous sample's; on a joint where it exceeds pulse_accel · dt, the period's momentum change that
+  // the torque samples do not explain (the unseen pulse, or an impact: one looks like the other within a
+  // period) is taken as sampling error, i.e. added to sampling_uncertainty(), not read as contact.
   const Vector6& update(const Vector6& p, const Vector6& tau, const Vector6& Ct_qd, const Vector6& g,
-                        const Vector6& F, double dt);
+                        const Vector6& F, double dt, const Vector6& qd_change = Vector6::Zero());
   const Vector6& residual() const { return r_; }
   // Bound of r's error from sampling: τ is known only at the samples, so when it changes by Δ within a
   // period (a sudden stop's braking torque) the trapezoidal integral can be off by |Δ| dt / 2 for a step,
@@ -70,6 +77,7 @@ class MomentumObserver {
   Vector6 integral_ = Vector6::Zero();
   Vector6 r_ = Vector6::Zero();
   Vector6 a_prev_ = Vector6::Zero();  // τ + Cᵀq̇ − g − F of the previous sample
+  Vector6 p_prev_ = Vector6::Zero();
   Vector6 band_ = Vector6::Zero();    // sampling_uncertainty()
   Vector6 lagged_ = Vector6::Zero();  // lag()'s state
   Vector6 lag_prev_ = Vector6::Zero();

@@ -148,6 +148,7 @@ struct Pipeline::Impl {
     }
     if (cfg.estimator == EstimatorKind::MomentumObserver && q.allFinite() && qd.allFinite())
       observer.reset(arm_model->mass(q) * qd);
+    qd_prev = qd;
     clutch = Clutch{};
     g_r = std::isfinite(s.g_r_measured) ? std::clamp(s.g_r_measured, 0.0, 1.0) : 0.0;
     bias_requested = false;
@@ -169,6 +170,7 @@ struct Pipeline::Impl {
   PipelineConfig cfg;
   StaticEstimator estimator;
   MomentumObserver observer;
+  Vector6 qd_prev = Vector6::Zero();  // the previous sample's measured q̇ (the observer's pulse guard)
   Clutch clutch;
   JointLimitConfig limits;
   Isometry3d T_E_S = Isometry3d::Identity();
@@ -267,7 +269,9 @@ void Pipeline::cycle(const haptel_robot_state& s, const haptel_hand_sample& hand
   if (m.cfg.estimator == EstimatorKind::MomentumObserver) {
     const ObserverDynamics dyn = observer_dynamics(*m.arm_model, in.q, in.qd);
     const Vector6 F = friction_torque(in.qd, m.cfg.estimation);
-    r = m.observer.update(dyn.p, est.tau, dyn.Ct_qd, m.arm_model->gravity(in.q), F, dt);
+    const Vector6 qd_change = m.qd_prev.allFinite() ? Vector6(in.qd - m.qd_prev) : Vector6::Zero();
+    r = m.observer.update(dyn.p, est.tau, dyn.Ct_qd, m.arm_model->gravity(in.q), F, dt, qd_change);
+    m.qd_prev = in.qd;
     // τ_ext of the arm = the hand's whole load at S (the sensor's reading less its bias) + τ_k, the former
     // seen through the residual's lag too.
     const Vector6 w_hand_load_B = rotate_wrench(in.T_B_S.linear(), in.w_S - m.estimator.bias());

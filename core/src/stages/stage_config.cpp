@@ -91,6 +91,7 @@ PipelineConfig read_pipeline_config(const config::Values& v) {
   c.estimation.pinv_damping = positive(v, "estimation.arm_wrench_damping", true);
   c.estimation.isolation_threshold = positive_list<6>(v, "estimation.isolation_threshold");
   c.observer.gain = positive(v, "estimation.observer_gain");
+  c.observer.pulse_accel = positive(v, "estimation.observer_pulse_accel", true);
   c.bias_on_start = v.boolean("estimation.bias_on_start");
   // robot (the hand enters Eq. 7-8; r_H is set from hand_cog by the pipeline, which knows T_S_E)
   c.estimation.hand_mass = positive(v, "robot.hand_mass", true);

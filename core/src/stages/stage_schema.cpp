@@ -42,6 +42,7 @@ constexpr config::SchemaEntry kStageSchema[] = {
     {"estimation.contact_torque_noise", HAPTEL_PARAM_NUMBER_LIST, "N·m", "0.4,0.4,0.4,0.1,0.1,0.1", "contact_point: joint torque noise of tau_k without contact, weighting the fit (ours; ~ the calibrated residual RMS)"},
     {"estimation.arm_wrench_damping", HAPTEL_PARAM_NUMBER, "", "0.0001", "damping mu of (J^T)+ = J (J^T J + mu I)^-1 in Eq. 13 consistent (ours)"},
     {"estimation.observer_gain", HAPTEL_PARAM_NUMBER, "1/s", "50", "momentum observer gain K_O: residual time constant 1/K_O = 20 ms (ours)"},
+    {"estimation.observer_pulse_accel", HAPTEL_PARAM_NUMBER, "rad/s²", "8", "momentum observer: a joint whose measured velocity changes faster than this within a period may have been braked by a torque pulse no current sample shows; that period's unexplained momentum is taken as sampling error, not contact (ours; 0: off)"},
     {"estimation.isolation_threshold", HAPTEL_PARAM_NUMBER_LIST, "N·m", "2,2,2,0.5,0.5,0.5", "|tau_k| above which a joint counts for contact isolation (ours: above friction-model error)"},
     {"estimation.hand_inertia", HAPTEL_PARAM_BOOL, "", "false", "Eq. 8 also removes the hand's inertial load -m_H a_cog (ours; the paper: weight only), and discounts m_H |delta a_cog| of the hand force, so a sudden stop is no hand contact"},
     {"estimation.bias_on_start", HAPTEL_PARAM_BOOL, "", "true", "take the F/T sensor bias at start-up (hand unloaded), as Sec. III-B.1 requires"},

@@ -106,6 +106,75 @@ TEST(MomentumObserver, SamplingUncertaintyAlsoBoundsAPulseSeenAtASingleSample) {
   }
 }
 
+// Joint 2 of a unit-inertia joint (p = q̇) coasts at 0.1 rad/s with no torque acting; inside period 6 a
+// brake pulse no sample shows stops it. The velocity jump (12.5 rad/s² > pulse_accel) makes that
+// period's unexplained momentum sampling error: |r| stays within the band from then on. Without the
+// guard the same samples read as a 5.6 N·m contact. A contact while the velocity changes smoothly is
+// untouched by it; one that arrives with a jump is hidden for that period, then shows as the band decays.
+TEST(MomentumObserver, AnUnseenBrakePulseIsSamplingErrorWhenTheVelocityJumps) {
+  const double K = 100.0, dt = 0.008, alpha = K * dt / (1.0 + K * dt);
+  for (double pulse_accel : {8.0, 0.0}) {
+    MomentumObserver dut(MomentumObserverConfig{K, pulse_accel});
+    dut.reset(v6(0, 0.1, 0, 0, 0, 0));
+    double worst_excess = 0.0, worst_r = 0.0;
+    for (int k = 1; k <= 12; ++k) {
+      const double qd = k >= 6 ? 0.0 : 0.1;
+      const Vector6 change = v6(0, k == 6 ? -0.1 : 0.0, 0, 0, 0, 0);
+      const Vector6& r = dut.update(v6(0, qd, 0, 0, 0, 0), Vector6::Zero(), Vector6::Zero(), Vector6::Zero(),
+                                    Vector6::Zero(), dt, change);
+      worst_excess = std::max(worst_excess, std::abs(r[1]) - dut.sampling_uncertainty()[1]);
+      worst_r = std::max(worst_r, std::abs(r[1]));
+    }
+    if (pulse_accel > 0.0) {
+      EXPECT_LE(worst_excess, 1e-9);
+    } else {
+      EXPECT_NEAR(worst_r, alpha * 0.1 / dt, 1e-9);  // the unseen impulse, as a one-period contact
+      EXPECT_GT(worst_excess, 5.0);
+    }
+  }
+  // A 5 N·m contact on joint 2 while it accelerates smoothly at 6 rad/s² (the motor's 1 N·m sampled):
+  // the band stays zero and r reaches the contact.
+  {
+    MomentumObserver dut(MomentumObserverConfig{K, 8.0});
+    dut.reset(Vector6::Zero());
+    double qd = 0.0;
+    for (int k = 1; k <= 60; ++k) {
+      qd += (1.0 + 5.0) * dt;  // the motor's 1 N·m and the contact's 5 N·m accelerate it
+      const Vector6& r = dut.update(v6(0, qd, 0, 0, 0, 0), v6(0, 1, 0, 0, 0, 0), Vector6::Zero(), Vector6::Zero(),
+                                    Vector6::Zero(), dt, v6(0, 6.0 * dt, 0, 0, 0, 0));
+      EXPECT_EQ(dut.sampling_uncertainty()[1], 0.0);
+      if (k == 60) {
+        EXPECT_NEAR(r[1], 5.0, 1e-6);
+      }
+    }
+  }
+  // A 20 N·m impact that stops the joint within one period and keeps pressing: hidden in that period,
+  // then more than half of it shows above the band within 5 periods.
+  {
+    MomentumObserver dut(MomentumObserverConfig{K, 8.0});
+    dut.reset(v6(0, 0.1, 0, 0, 0, 0));
+    double p = 0.1, shown = 0.0;
+    for (int k = 1; k <= 10; ++k) {
+      Vector6 change = Vector6::Zero();
+      if (k == 3) {
+        p = 0.0;  // stopped within the period
+        change[1] = -0.1;
+      }
+      // Held still by the motor against the contact: the motor's sampled torque balances it, τ = −20,
+      // and the external 20 N·m keeps p at zero.
+      const Vector6 tau = k >= 3 ? v6(0, -20, 0, 0, 0, 0) : Vector6::Zero();
+      const Vector6& r = dut.update(v6(0, p, 0, 0, 0, 0), tau, Vector6::Zero(), Vector6::Zero(), Vector6::Zero(), dt,
+                                    change);
+      const double above = std::abs(r[1]) - dut.sampling_uncertainty()[1];
+      if (k == 3) {
+        EXPECT_LE(above, 1e-9);
+      }
+      if (k >= 8) shown = std::max(shown, above);
+    }
+    EXPECT_GT(shown, 10.0);
+  }
+}
+
 TEST(MomentumObserver, SamplingUncertaintyAlsoBoundsTheSensedTorqueItsLagSees) {
   // The robot holds still (τ = g, so the model explains nothing) while the hand's load on joint 2 pulses
   // by 40 N·m for w around sample 5: the momentum gains the whole impulse, the wrist sensor's samples
