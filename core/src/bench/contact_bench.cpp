@@ -76,7 +76,8 @@ config::Values estimator_values(const std::string& name) {
     // 0.35 N·m on joints 1-3, 0.1 N·m on 4-6 once filtered) instead of the uncalibrated 2 / 0.5 N·m, and
     // Eq. 8 compensating the hand's inertia as well as its weight, and the observer's gain at 100 1/s
     // (10 ms): with its pulse guard (estimation.observer_pulse_accel) sudden stops no longer limit it;
-    // at 150 1/s the current noise on the wrist joints does (0.24 false alarms/min in smooth motion).
+    // at 150 1/s the joint-state noise does (the velocity's noise reaches r through p = M q̇ at
+    // K / (1 + K dt): one-sample spikes on joints 1-2, 0.24 false alarms/min in smooth motion).
     v.set("estimation.estimator", "momentum_observer");
     v.set("estimation.observer_gain", "100");
     v.set("estimation.arm_wrench_map", "contact_point");
