@@ -109,6 +109,16 @@ TEST(ContactLocator, InsideTellsInteriorPointsFromSurfaceAndOutsidePoints) {
   EXPECT_FALSE(haptel::stages::inside(sphere, Vector3d(0.1, 0.01, 0.0), 1e-3));
 }
 
+// A push on the UR5 and what the locator is given for it.
+struct Push {
+  Vector6 q;
+  SurfacePoint c;  // the candidate pushed at
+  Vector3d p_B, f_B;
+  Vector6 tau;  // by virtual work
+  Matrix6 J;    // J_B_E
+  Vector3d p_E;
+};
+
 struct Ur5 {
   haptel::model::RobotModel model{ur5_spec()};
   ContactLocatorConfig config;
@@ -128,6 +138,24 @@ struct Ur5 {
       tau[i] = f_B.dot(dp);
     }
     return tau;
+  }
+
+  // 30 N along the inward normal at a random candidate of `joint`, in a random configuration (every
+  // link's pose in T_B_L).
+  Push random_push(int joint, std::mt19937& rng, std::vector<Isometry3d>& T_B_L) const {
+    std::uniform_real_distribution<double> U(-2.5, 2.5);
+    const auto& cands = locator.candidates(joint);
+    Push push;
+    for (int i = 0; i < 6; ++i) push.q[i] = U(rng);
+    push.c = cands[std::uniform_int_distribution<std::size_t>(0, cands.size() - 1)(rng)];
+    model.link_poses(push.q, T_B_L);
+    const Isometry3d& T = T_B_L[static_cast<std::size_t>(push.c.link)];
+    push.p_B = T * push.c.p_L;
+    push.f_B = -30.0 * (T.linear() * push.c.n_L);
+    push.tau = torques(push.q, push.c.link, push.c.p_L, push.f_B);
+    push.J = model.jacobian(haptel::model::Frame::Tip, push.q);
+    push.p_E = model.pose(haptel::model::Frame::Tip, push.q).translation();
+    return push;
   }
 };
 
@@ -158,27 +186,18 @@ TEST(ContactLocator, CandidatesCoverTheArmUpToTheSensorAndNothingTheSensorMeasur
 TEST(ContactLocator, RecoversAHandPlacedNormalPushFromItsJointTorques) {
   Ur5 u;
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> U(-2.5, 2.5);
   std::vector<Isometry3d> T_B_L;
   for (int joint = 1; joint <= 6; ++joint) {
     SCOPED_TRACE("joint " + std::to_string(joint));
-    const auto& cands = u.locator.candidates(joint);
     int located = 0, tried = 0;
     double worst_fit = 0.0;
     for (int trial = 0; trial < 40; ++trial) {
-      Vector6 q;
-      for (int i = 0; i < 6; ++i) q[i] = U(rng);
-      const SurfacePoint& c = cands[std::uniform_int_distribution<std::size_t>(0, cands.size() - 1)(rng)];
-      u.model.link_poses(q, T_B_L);
+      const Push push = u.random_push(joint, rng, T_B_L);
+      const auto& [q, c, p_B, f_B, tau, J, p_E] = push;
       const Isometry3d& T = T_B_L[static_cast<std::size_t>(c.link)];
-      const Vector3d p_B = T * c.p_L;
-      const Vector3d f_B = -30.0 * (T.linear() * c.n_L);
-      const Vector6 tau = u.torques(q, c.link, c.p_L, f_B);
       if (tau.cwiseAbs().maxCoeff() < 1.0) continue;  // a push the joints hardly feel
       ++tried;
       for (int i = joint; i < 6; ++i) ASSERT_NEAR(tau[i], 0.0, 1e-6);  // nothing beyond the contact's link
-      const Matrix6 J = u.model.jacobian(haptel::model::Frame::Tip, q);
-      const Vector3d p_E = u.model.pose(haptel::model::Frame::Tip, q).translation();
       const auto r = u.locator.locate(joint, T_B_L, J, p_E, tau).on_isolated_link;
       ASSERT_TRUE(r.found);
       EXPECT_LT(r.n_B.dot(r.f_B), 0.0);  // a push
@@ -215,7 +234,6 @@ TEST(ContactLocator, RecoversAHandPlacedNormalPushFromItsJointTorques) {
 TEST(ContactLocator, FindsAPushBeyondTheIsolatedLinkFromTheDistalJointsTorques) {
   Ur5 u;
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> U(-2.5, 2.5);
   std::vector<Isometry3d> T_B_L;
   const auto& link2 = u.locator.candidates(2);
   // The estimator, isolating joint 2 only (the wrist's thresholds out of reach).
@@ -226,21 +244,12 @@ TEST(ContactLocator, FindsAPushBeyondTheIsolatedLinkFromTheDistalJointsTorques) 
   int rendered = 0;
   for (int joint = 5; joint <= 6; ++joint) {
     SCOPED_TRACE("joint " + std::to_string(joint));
-    const auto& cands = u.locator.candidates(joint);
     int located = 0, tried = 0;
     for (int trial = 0; trial < 40; ++trial) {
-      Vector6 q;
-      for (int i = 0; i < 6; ++i) q[i] = U(rng);
-      const SurfacePoint& c = cands[std::uniform_int_distribution<std::size_t>(0, cands.size() - 1)(rng)];
-      u.model.link_poses(q, T_B_L);
-      const Isometry3d& T = T_B_L[static_cast<std::size_t>(c.link)];
-      const Vector3d p_B = T * c.p_L;
-      const Vector3d f_B = -30.0 * (T.linear() * c.n_L);
-      const Vector6 tau = u.torques(q, c.link, c.p_L, f_B);
+      const Push push = u.random_push(joint, rng, T_B_L);
+      const auto& [q, c, p_B, f_B, tau, J, p_E] = push;
       if (tau.cwiseAbs().maxCoeff() < 1.0) continue;
       ++tried;
-      const Matrix6 J = u.model.jacobian(haptel::model::Frame::Tip, q);
-      const Vector3d p_E = u.model.pose(haptel::model::Frame::Tip, q).translation();
       const auto r = u.locator.locate(2, T_B_L, J, p_E, tau);
       ASSERT_TRUE(r.on_isolated_link.found);
       ASSERT_TRUE(r.beyond.found);
