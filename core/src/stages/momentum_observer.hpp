@@ -60,7 +60,8 @@ class MomentumObserver {
   // Bound of r's error from sampling: τ is known only at the samples, so when it changes by Δ within a
   // period (a sudden stop's braking torque) the trapezoidal integral can be off by |Δ| dt / 2 for a step,
   // and by up to |Δ| dt for a pulse shorter than two periods seen at one sample; that puts up to α |Δ|
-  // into r (α = K dt / (1 + K dt)), decaying with r's own pole. Per joint, N·m; the pipeline treats
+  // into r (α = K dt / (1 + K dt)), decaying with r's own pole; plus, on a joint whose velocity jumped
+  // (see update()), α of that period's unexplained momentum rate. Per joint, N·m; the pipeline treats
   // |τ_k| below it as unknown, not as contact.
   const Vector6& sampling_uncertainty() const { return band_; }
   // x passed through the residual's own first-order lag (the same discrete pole): r answers a step of
