@@ -186,6 +186,14 @@ TEST(ContactBench, SmallRunCountsAddUp) {
       int64_t noise = 0;
       for (auto x : c.noise_arm) noise += x;
       EXPECT_EQ(noise, c.free_cycles);
+      // Hidden cycles are truly active arm cycles; a hidden event is an arm event.
+      EXPECT_LE(c.hidden_arm_correct, c.hidden_arm_cycles);
+      EXPECT_LE(c.hidden_arm_cycles, arm_true);
+      for (std::size_t i = 0; i < ep.events.size(); ++i) {
+        if (ep.events[i].channel == 2) {
+          EXPECT_EQ(c.outcomes[i].visible_ms, 0.0f);
+        }
+      }
     }
   }
   EXPECT_GT(events, 0);  // 24 episodes hold contacts
@@ -221,6 +229,10 @@ TEST(ContactBench, SmallRunCountsAddUp) {
     EXPECT_GE(m.channel_accuracy, 0.0);
     EXPECT_LE(m.channel_accuracy, 1.0);
     EXPECT_EQ(m.events, events);
+    EXPECT_LE(m.missed_10N_hidden, m.missed_10N);
+    // Hidden events can still be detected (by noise); the undetected ones are among them.
+    EXPECT_LE(m.missed_10N_hidden, m.events_10N - m.events_10N_observable);
+    EXPECT_LE(m.slow_events_visible_at_onset, m.slow_events);
   }
   // The output files, with the keys.
   const fs::path dir = fs::temp_directory_path() / "haptel_test_bench_small";
@@ -228,6 +240,14 @@ TEST(ContactBench, SmallRunCountsAddUp) {
   write_bench_outputs(run, dir.string());
   for (const char* f : {"metrics.json", "details.json", "metrics.md", "events.csv", "raw.json"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
+  {
+    std::ifstream md(dir / "metrics.md"), details(dir / "details.json");
+    std::stringstream m, d;
+    m << md.rdbuf();
+    d << details.rdbuf();
+    EXPECT_NE(m.str().find("Targets (momentum observer):"), std::string::npos);
+    EXPECT_NE(d.str().find("\"targets_momentum_observer\""), std::string::npos);
+  }
   std::ifstream in(dir / "metrics.json");
   std::stringstream ss;
   ss << in.rdbuf();
@@ -275,6 +295,8 @@ TEST(ContactBench, ShardsMergeToTheSingleRun) {
       const auto at = d.find(key);
       d.erase(at, d.find('\n', at) - at);
     }
+    const auto wall_target = d.find("\"metric\": \"wall_s\"");  // its figure and the shards it names
+    if (wall_target != std::string::npos) d.erase(wall_target, d.find('}', wall_target) - wall_target);
     return d;
   };
   EXPECT_EQ(strip(details_json(merged)), strip(details_json(single)));

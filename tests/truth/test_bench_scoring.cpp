@@ -5,6 +5,7 @@
 
 #include "bench/contact_bench.hpp"
 #include "bench/contact_scoring.hpp"
+#include "bench/contact_targets.hpp"
 
 using namespace haptel::bench;
 
@@ -222,6 +223,112 @@ TEST(BenchScoring, EventsBelowThresholdAndGapsMerge) {
   EXPECT_TRUE(std::isnan(m.latency_p50_ms));
 }
 
+namespace {
+
+// Three arm events against the thresholds 1.5 N·m (joints 1-3) / 0.4 N·m (4-6), all cycles scored:
+//  A, cycles 10-19, 20 N: joint 2 carries 1.4 N·m in 10-12 (hidden), 2.0 from 13 on; on from 15.
+//  B, cycles 30-37, 12 N: 1.0 N·m on joint 1 and 0.3 on joint 6, under both thresholds: hidden, missed.
+//  C, cycles 45-50, 15 N: 0.5 N·m on joint 5 from the onset; on from 48.
+struct ThreeArmEvents {
+  std::vector<TruthCycle> truth = std::vector<TruthCycle>(60, quiet());
+  std::vector<EstimatorCycle> e = std::vector<EstimatorCycle>(60, est(false, false));
+  IsolationThresholds thresholds{1.5f, 1.5f, 1.5f, 0.4f, 0.4f, 0.4f};
+  ThreeArmEvents() {
+    auto push = [&](int from, int to, float f, int joint, std::array<float, 6> tau) {
+      for (int k = from; k <= to; ++k) {
+        truth[static_cast<std::size_t>(k)] = arm_push(f, joint);
+        truth[static_cast<std::size_t>(k)].tau_arm = tau;
+      }
+    };
+    push(10, 19, 20.0f, 2, {0.5f, 2.0f, 0, 0, 0, 0});
+    for (int k = 10; k <= 12; ++k) truth[static_cast<std::size_t>(k)].tau_arm[1] = 1.4f;
+    push(30, 37, 12.0f, 1, {1.0f, 0, 0, 0, 0, 0.3f});
+    push(45, 50, 15.0f, 5, {0, 0, 0, 0, 0.5f, 0});
+    for (int k : {15, 16, 17, 18, 19, 48, 49, 50}) e[static_cast<std::size_t>(k)] = est(true, false, 14.0f);
+  }
+};
+
+}  // namespace
+
+TEST(BenchScoring, HiddenCyclesAndEventsFollowTheEstimatorsThresholds) {
+  const ThreeArmEvents x;
+  ScoringSettings s;
+  const EpisodeResult r = score_episode(0, "scripted", kDt, x.truth, {x.e}, s, {x.thresholds});
+  const EstimatorCounts& c = r.estimators[0];
+  ASSERT_EQ(c.outcomes.size(), 3u);
+  EXPECT_EQ(c.hidden_arm_cycles, 3 + 8);  // A's first three, all of B
+  EXPECT_EQ(c.hidden_arm_correct, 0);     // the estimator is off in all of them
+  EXPECT_FLOAT_EQ(c.outcomes[0].visible_ms, 24.0f);  // A: from cycle 13
+  EXPECT_FLOAT_EQ(c.outcomes[0].latency_ms, 40.0f);
+  EXPECT_FLOAT_EQ(c.outcomes[1].visible_ms, -1.0f);  // B: never
+  EXPECT_FALSE(c.outcomes[1].detected);
+  EXPECT_FLOAT_EQ(c.outcomes[2].visible_ms, 0.0f);
+  EXPECT_FLOAT_EQ(c.outcomes[2].latency_ms, 24.0f);
+
+  const EstimatorMetrics m = compute_metrics({r}, 0, s);
+  // Misclassified: A 10-14, B 30-37, C 45-47 = 16 of 60; 11 of them hidden.
+  EXPECT_EQ(m.misclassified, 16);
+  EXPECT_EQ(m.hidden_misclassified, 11);
+  EXPECT_NEAR(m.channel_accuracy, 44.0 / 60.0, 1e-12);
+  EXPECT_NEAR(m.channel_accuracy_visible, 44.0 / 49.0, 1e-12);
+  EXPECT_EQ(m.missed_10N, 1);
+  EXPECT_EQ(m.missed_10N_hidden, 1);
+  EXPECT_EQ(m.events_10N_observable, 2);
+  EXPECT_NEAR(m.recall_10N, 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(m.recall_10N_observable, 1.0, 1e-12);
+  // Slow (> 20 ms): A (40 ms, torque there only after 24 ms) and C (24 ms, torque there at the onset).
+  EXPECT_EQ(m.slow_events, 2);
+  EXPECT_EQ(m.slow_events_visible_at_onset, 1);
+
+  // Without thresholds nothing is hidden: every arm event is visible from its onset.
+  const EpisodeResult plain = score_episode(0, "scripted", kDt, x.truth, {x.e}, s);
+  EXPECT_EQ(plain.estimators[0].hidden_arm_cycles, 0);
+  const EstimatorMetrics mp = compute_metrics({plain}, 0, s);
+  EXPECT_EQ(mp.slow_events_visible_at_onset, 2);
+  EXPECT_EQ(mp.missed_10N_hidden, 0);
+  EXPECT_NEAR(mp.channel_accuracy_visible, mp.channel_accuracy, 1e-12);
+}
+
+TEST(BenchScoring, TargetChecksSayByHowMuchAndWhy) {
+  const ThreeArmEvents x;
+  ContactBenchRun run;
+  run.n = 1;
+  run.shards = "1/1";
+  run.estimators = {"momentum_observer"};
+  run.wall_s = 0.5;
+  run.episodes.push_back(score_episode(0, "scripted", kDt, x.truth, {x.e}, run.scoring, {x.thresholds}));
+  const std::vector<EstimatorMetrics> metrics = {compute_metrics(run.episodes, 0, run.scoring)};
+  const std::vector<TargetCheck> t = target_checks(run, metrics);
+  ASSERT_EQ(t.size(), 6u);
+  auto has = [](const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; };
+  EXPECT_EQ(t[0].metric, "channel_accuracy");
+  EXPECT_NEAR(t[0].value, 44.0 / 60.0, 1e-12);
+  ASSERT_TRUE(t[0].met.has_value());
+  EXPECT_FALSE(*t[0].met);
+  EXPECT_EQ(t[0].margin, "missed by 25.67 points");  // 99 - 73.33
+  EXPECT_TRUE(has(t[0].why, "11 of the 16 misclassified cycles")) << t[0].why;
+  EXPECT_TRUE(has(t[0].why, "89.80 %")) << t[0].why;  // 44 / 49
+  EXPECT_EQ(t[1].metric, "recall_10N");
+  EXPECT_TRUE(has(t[1].why, "1 of the 1 missed")) << t[1].why;
+  EXPECT_TRUE(has(t[1].why, "over the 2 events that reach them, recall is 100.00 %")) << t[1].why;
+  EXPECT_EQ(t[2].metric, "false_alarms_per_min_stops");
+  ASSERT_TRUE(t[2].met.has_value());
+  EXPECT_TRUE(*t[2].met);  // no alarm at all
+  EXPECT_TRUE(t[2].margin.empty());
+  EXPECT_EQ(t[3].metric, "latency_p95_ms");
+  EXPECT_NEAR(t[3].value, 24.0 + 0.95 * 16.0, 1e-4);
+  EXPECT_EQ(t[3].margin, "missed by 19 ms");
+  EXPECT_TRUE(has(t[3].why, "2 of the 2 timed events took longer than 20 ms; in 1 of them")) << t[3].why;
+  EXPECT_EQ(t[4].metric, "direction_accuracy");
+  EXPECT_FALSE(t[4].met.has_value());  // no cycle had a called-for motor: undefined, not judged
+  EXPECT_EQ(t[5].metric, "wall_s");
+  EXPECT_FALSE(t[5].met.has_value());  // one episode of one estimator says nothing of 1,000 of all
+  EXPECT_TRUE(has(t[5].why, "Not comparable")) << t[5].why;
+
+  run.estimators = {"static"};
+  EXPECT_TRUE(target_checks(run, metrics).empty());
+}
+
 TEST(BenchScoring, Percentile) {
   EXPECT_DOUBLE_EQ(percentile({8, 0, 16, 24}, 0.5), 12.0);
   EXPECT_DOUBLE_EQ(percentile({8, 0, 16, 24}, 1.0), 24.0);
@@ -243,12 +350,16 @@ TEST(BenchScoring, RawFileRoundTripsExactly) {
   run.estimators = {"static"};
   run.settings = "x";
   run.wall_s = 1.25;
-  run.episodes.push_back(score_episode(2, "scripted", kDt, truth, {e}, run.scoring));
+  for (int k = 20; k < 25; ++k) truth[static_cast<std::size_t>(k)].tau_arm[4] = 0.2f;  // hidden at first
+  for (int k = 25; k < 40; ++k) truth[static_cast<std::size_t>(k)].tau_arm[4] = 0.9f;
+  run.episodes.push_back(score_episode(2, "scripted", kDt, truth, {e}, run.scoring, {{1.5f, 1.5f, 1.5f, 0.4f, 0.4f, 0.4f}}));
   const ContactBenchRun back = parse_raw_json(raw_json(run), "test");
   EXPECT_EQ(raw_json(back), raw_json(run));
   EXPECT_EQ(metrics_json(back), metrics_json(run));
   EXPECT_EQ(details_json(back), details_json(run));
   EXPECT_EQ(back.episodes.front().direction_ceiling.arm_ok, 7);
+  EXPECT_EQ(back.episodes.front().estimators.front().hidden_arm_cycles, 5);
+  EXPECT_FLOAT_EQ(back.episodes.front().estimators.front().outcomes.front().visible_ms, 40.0f);
   EXPECT_THROW(parse_raw_json("{\"format\": \"other\"}", "test"), BenchError);
   EXPECT_THROW(parse_raw_json("not json", "test"), BenchError);
 }

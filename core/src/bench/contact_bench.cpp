@@ -188,6 +188,12 @@ class Worker {
       for (const auto& [key, value] : s.opt.estimator_overrides) values_.back().set(key, value);
     }
     haptic_ = stages::read_pipeline_config(values_.front()).haptic;
+    for (const auto& v : values_) {
+      const Vector6 th = stages::read_pipeline_config(v).estimation.isolation_threshold;
+      IsolationThresholds t{};
+      for (int j = 0; j < 6; ++j) t[static_cast<std::size_t>(j)] = static_cast<float>(th[j]);
+      thresholds_.push_back(t);
+    }
     // The ground truth's defaults, but distances are only needed near contact here (the benchmark scores
     // contacts, not clearances): a small cutoff keeps the narrowphase out of contact-free cycles.
     truth_config_ = truth::read_truth_config(truth::default_truth_values());
@@ -341,7 +347,7 @@ class Worker {
         const TruthCycle& tc = truth_series.back();
         trace << t << "," << tc.scored << "," << tc.stop_window << "," << tc.touch_arm << "," << tc.touch_hand << "," << tc.f_arm
               << "," << tc.f_hand << "," << tc.arm_joint << "," << tc.motor_arm << "," << tc.motor_hand << "," << tc.geometry_agrees
-              << "," << nc << "," << tc.tau_arm_max;
+              << "," << nc << "," << tc.tau_arm_max();
         for (int j = 0; j < 6; ++j) trace << "," << q[j];
         for (int j = 0; j < 6; ++j) trace << "," << qd[j];
         for (const auto& e : est) {
@@ -363,7 +369,7 @@ class Worker {
       if (!f) throw BenchError(s_.opt.trace_path + ": cannot write the trace");
     }
 
-    EpisodeResult r = score_episode(index, kind_name(plan.kind), dt, truth_series, est, s_.opt.scoring);
+    EpisodeResult r = score_episode(index, kind_name(plan.kind), dt, truth_series, est, s_.opt.scoring, thresholds_);
     r.protective_stop = stopped;
     r.stop_detail = stop_detail;
     return r;
@@ -389,7 +395,8 @@ class Worker {
       if (ch == truth::Channel::Hand) c.scripted_hand = true;
     }
     c.arm_joint = s.arm_link > 0 ? joint_of_link_[static_cast<std::size_t>(s.arm_link)] : 0;
-    c.tau_arm_max = static_cast<float>(truth::true_arm_torque(truth, std::span<const haptel_true_contact>(contacts, n)).cwiseAbs().maxCoeff());
+    const Vector6 tau_arm = truth::true_arm_torque(truth, std::span<const haptel_true_contact>(contacts, n)).cwiseAbs();
+    for (int j = 0; j < 6; ++j) c.tau_arm[static_cast<std::size_t>(j)] = static_cast<float>(tau_arm[j]);
     const double thr = s_.opt.scoring.threshold_N;
     if (c.f_arm >= thr || c.f_hand >= thr) {
       const Eigen::Matrix3d R_E_B = model_.pose(model::Frame::Tip, q).linear().transpose();
@@ -413,6 +420,7 @@ class Worker {
   truth::SceneShape table_;
   EpisodePlanner planner_;
   std::vector<config::Values> values_;
+  std::vector<IsolationThresholds> thresholds_;  // per estimator, for hidden contacts
   truth::TruthConfig truth_config_;
   std::vector<truth::RobotShape> robot_shapes_;
   stages::HapticMapConfig haptic_;

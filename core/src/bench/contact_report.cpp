@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "bench/contact_bench.hpp"
+#include "bench/contact_targets.hpp"
 
 namespace haptel::bench {
 
@@ -21,7 +22,7 @@ using nlohmann::ordered_json;
 
 namespace {
 
-constexpr const char* kRawFormat = "haptel-bench-contacts-raw/1";
+constexpr const char* kRawFormat = "haptel-bench-contacts-raw/2";
 
 // NaN (an undefined figure, e.g. a recall without events) is null in JSON.
 ordered_json num(double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr); }
@@ -117,11 +118,12 @@ std::string raw_json(const ContactBenchRun& run) {
     json ests = json::array();
     for (const auto& c : ep.estimators) {
       json outcomes = json::array();
-      for (const auto& o : c.outcomes) outcomes.push_back({o.detected, o.latency_ms});
+      for (const auto& o : c.outcomes) outcomes.push_back({o.detected, o.latency_ms, o.visible_ms});
       ests.push_back({{"confusion", c.confusion},
                       {"arm", channel_json(c.arm)},
                       {"hand", channel_json(c.hand)},
                       {"iso", {c.iso_n, c.iso_bounded, c.iso_exact}},
+                      {"hidden", {c.hidden_arm_cycles, c.hidden_arm_correct}},
                       {"alarms", {c.false_alarms, c.false_alarms_no_stop, c.free_cycles, c.free_cycles_no_stop}},
                       {"noise_arm", sparse(c.noise_arm)},
                       {"noise_hand", sparse(c.noise_hand)},
@@ -200,13 +202,14 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
         c.hand = channel_from(jc.at("hand"));
         const auto& iso = jc.at("iso");
         c.iso_n = iso.at(0), c.iso_bounded = iso.at(1), c.iso_exact = iso.at(2);
+        c.hidden_arm_cycles = jc.at("hidden").at(0), c.hidden_arm_correct = jc.at("hidden").at(1);
         const auto& fa = jc.at("alarms");
         c.false_alarms = fa.at(0), c.false_alarms_no_stop = fa.at(1), c.free_cycles = fa.at(2), c.free_cycles_no_stop = fa.at(3);
         c.noise_arm = dense(jc.at("noise_arm"));
         c.noise_hand = dense(jc.at("noise_hand"));
         c.events_by_joint = jc.at("by_joint").at(0).get<std::array<int64_t, 6>>();
         c.detected_by_joint = jc.at("by_joint").at(1).get<std::array<int64_t, 6>>();
-        for (const auto& o : jc.at("outcomes")) c.outcomes.push_back({o.at(0).get<bool>(), o.at(1).get<float>()});
+        for (const auto& o : jc.at("outcomes")) c.outcomes.push_back({o.at(0).get<bool>(), o.at(1).get<float>(), o.at(2).get<float>()});
         if (c.outcomes.size() != ep.events.size()) throw BenchError("episode " + std::to_string(ep.index) + ": outcomes do not match its events");
         ep.estimators.push_back(std::move(c));
       }
@@ -290,10 +293,20 @@ std::string details_json(const ContactBenchRun& run) {
         {"cycles", m.cycles},
         {"events", m.events},                            {"events_10N", m.events_10N},
         {"recall_10N_observable", num(m.recall_10N_observable)}, {"events_10N_observable", m.events_10N_observable},
+        {"missed_10N", m.missed_10N},                    {"missed_10N_hidden", m.missed_10N_hidden},
+        {"channel_accuracy_visible", num(m.channel_accuracy_visible)},
+        {"misclassified_cycles", m.misclassified},       {"hidden_arm_cycles", m.hidden_arm_cycles},
+        {"hidden_misclassified_cycles", m.hidden_misclassified},
+        {"slow_events", m.slow_events},                  {"slow_events_visible_at_onset", m.slow_events_visible_at_onset},
         {"confusion", confusion_json(m.confusion)}};
   }
   ordered_json kinds_j = ordered_json::object();
   for (const auto& [k, n] : kinds) kinds_j[k] = n;
+  ordered_json targets = ordered_json::array();
+  for (const TargetCheck& t : target_checks(run, metrics))
+    targets.push_back({{"metric", t.metric}, {"value", num(t.value)}, {"limit", t.limit},
+                       {"bound", t.at_least ? ">=" : "<="}, {"met", t.met ? ordered_json(*t.met) : ordered_json(nullptr)},
+                       {"margin", t.margin}, {"why", t.why}});
   ordered_json root = {{"episodes", run.episodes.size()},
                        {"n", run.n},
                        {"seed", run.seed},
@@ -309,6 +322,7 @@ std::string details_json(const ContactBenchRun& run) {
                        {"direction_ceiling", {{"all", num(ceiling.all)}, {"arm", num(ceiling.arm)}, {"hand", num(ceiling.hand)}}},
                        {"settings", run.settings},
                        {"calibration", calibration_json(run)},
+                       {"targets_momentum_observer", targets},
                        {"estimators", est}};
   return root.dump(2) + "\n";
 }
@@ -377,13 +391,15 @@ std::string metrics_markdown(const ContactBenchRun& run) {
   md << "---|\n";
   using M = EstimatorMetrics;
   row("channel accuracy (per cycle)", ">= 99 %", [](const M& m) { return pct(m.channel_accuracy); });
+  row("channel accuracy without hidden arm cycles (true torque under the isolation thresholds)", "",
+      [](const M& m) { return pct(m.channel_accuracy_visible) + " (" + std::to_string(m.hidden_arm_cycles) + " hidden)"; });
   row("precision arm / hand (per cycle)", "", [](const M& m) { return pct(m.precision_arm) + " / " + pct(m.precision_hand); });
   row("recall arm / hand (per cycle)", "", [](const M& m) { return pct(m.recall_arm) + " / " + pct(m.recall_hand); });
   row("F1 arm / hand (per cycle)", "", [](const M& m) { return pct(m.f1_arm) + " / " + pct(m.f1_hand); });
   row("event precision arm / hand", "", [](const M& m) { return pct(m.event_precision_arm) + " / " + pct(m.event_precision_hand); });
   row("event recall arm / hand", "", [](const M& m) { return pct(m.event_recall_arm) + " / " + pct(m.event_recall_hand); });
   row("recall, events >= 10 N", ">= 99 %", [](const M& m) { return pct(m.recall_10N) + " (" + std::to_string(m.events_10N) + ")"; });
-  row("recall, events >= 10 N whose true joint torque reaches " + fixed(run.scoring.observable_Nm, 1) + " N·m", "",
+  row("recall, events >= 10 N whose true joint torque reaches the isolation threshold", "",
       [](const M& m) { return pct(m.recall_10N_observable) + " (" + std::to_string(m.events_10N_observable) + ")"; });
   row("recall, cycles >= 10 N", "", [](const M& m) { return pct(m.recall_10N_cycles); });
   row("false alarms / min, smooth motion", "", [](const M& m) { return fixed(m.false_alarms_per_min, 3); });
@@ -411,12 +427,20 @@ std::string metrics_markdown(const ContactBenchRun& run) {
       s += (j ? " " : "") + std::to_string(m.detected_by_joint[j]) + "/" + std::to_string(m.events_by_joint[j]);
     return s;
   });
-  const DirectionCeilingMetrics ceiling = direction_ceiling(run.episodes);
-  md << "\nDirection ceiling: the true contact force itself, through the same haptic map, calls for the motor of "
-        "the true normal in "
-     << pct(ceiling.all) << " of the truly active cycles (arm " << pct(ceiling.arm) << " / hand " << pct(ceiling.hand)
-     << "): the most an estimator rendering the contact force (Eq. 14) can score; friction tilts the force off the "
-        "normal.\n";
+  const std::vector<TargetCheck> targets = target_checks(run, metrics);
+  if (!targets.empty()) {
+    md << "\nTargets (momentum observer):\n\n";
+    for (const TargetCheck& t : targets)
+      md << "- " << t.metric << " " << t.target << ": " << t.measured << ", "
+         << (!t.met ? std::string("not judged") : *t.met ? std::string("met") : t.margin) << ". " << t.why << "\n";
+  } else {
+    const DirectionCeilingMetrics ceiling = direction_ceiling(run.episodes);
+    md << "\nDirection ceiling: the true contact force itself, through the same haptic map, calls for the motor of "
+          "the true normal in "
+       << pct(ceiling.all) << " of the truly active cycles (arm " << pct(ceiling.arm) << " / hand " << pct(ceiling.hand)
+       << "): the most an estimator rendering the contact force (Eq. 14) can score; friction tilts the force off the "
+          "normal.\n";
+  }
   md << "\nConfusion (rows: truth, columns: estimate; none / arm / hand / both), cycles:\n\n";
   for (std::size_t e = 0; e < run.estimators.size(); ++e) {
     md << "- " << run.estimators[e] << ":";

@@ -53,7 +53,8 @@ const char* class_name(int c) {
 }
 
 EpisodeResult score_episode(int index, const std::string& kind, double period_s, const std::vector<TruthCycle>& truth,
-                            const std::vector<std::vector<EstimatorCycle>>& est, const ScoringSettings& settings) {
+                            const std::vector<std::vector<EstimatorCycle>>& est, const ScoringSettings& settings,
+                            const std::vector<IsolationThresholds>& thresholds) {
   EpisodeResult r;
   r.index = index;
   r.kind = kind;
@@ -90,7 +91,7 @@ EpisodeResult score_episode(int index, const std::string& kind, double period_s,
       ev.end = run.end;
       for (int k = run.begin; k <= run.end; ++k) {
         ev.peak_N = std::max(ev.peak_N, ch == 1 ? T(k).f_arm : T(k).f_hand);
-        if (ch == 1) ev.peak_tau_Nm = std::max(ev.peak_tau_Nm, T(k).tau_arm_max);
+        if (ch == 1) ev.peak_tau_Nm = std::max(ev.peak_tau_Nm, T(k).tau_arm_max());
         if (ch == 1) ev.joint = std::max(ev.joint, T(k).arm_joint);
         ev.scripted = ev.scripted || (ch == 1 ? T(k).scripted_arm : T(k).scripted_hand);
       }
@@ -110,15 +111,27 @@ EpisodeResult score_episode(int index, const std::string& kind, double period_s,
     free[static_cast<std::size_t>(k)] = scored(k) && k - last_touch > settle;
   }
 
-  for (const auto& series : est) {
+  for (std::size_t ei = 0; ei < est.size(); ++ei) {
+    const auto& series = est[ei];
     EstimatorCounts c;
     auto E = [&](int k) -> const EstimatorCycle& { return series[static_cast<std::size_t>(k)]; };
+    const IsolationThresholds* iso_th = ei < thresholds.size() ? &thresholds[ei] : nullptr;
+    auto hidden = [&](int k) {
+      if (!iso_th) return false;
+      for (std::size_t i = 0; i < 6; ++i)
+        if (T(k).tau_arm[i] >= (*iso_th)[i]) return false;
+      return true;
+    };
     for (int k = 0; k < n; ++k) {
       if (!scored(k)) continue;
       const TruthCycle& t = T(k);
       const EstimatorCycle& e = E(k);
       const bool ta = active_arm(k), th = active_hand(k);
       ++c.confusion[static_cast<std::size_t>(class_of(ta, th))][static_cast<std::size_t>(class_of(e.arm_on, e.hand_on))];
+      if (ta && hidden(k)) {
+        ++c.hidden_arm_cycles;
+        if (class_of(ta, th) == class_of(e.arm_on, e.hand_on)) ++c.hidden_arm_correct;
+      }
       auto tally = [&](EstimatorCounts::Channel& ch, bool truly, bool on, float f_true, float f_est, int m_true, unsigned m_est) {
         if (truly && on) ++ch.tp;
         else if (on) ++ch.fp;
@@ -165,6 +178,14 @@ EpisodeResult score_episode(int index, const std::string& kind, double period_s,
       EventOutcome o;
       auto on = [&](int k) { return ev.channel == 1 ? E(k).arm_on : E(k).hand_on; };
       const bool clean_onset = ev.begin == 0 || !on(ev.begin - 1);
+      if (ev.channel == 1) {
+        o.visible_ms = -1;
+        for (int k = ev.begin; k <= ev.end; ++k)
+          if (!hidden(k)) {
+            o.visible_ms = static_cast<float>((k - ev.begin) * period_s * 1e3);
+            break;
+          }
+      }
       for (int k = ev.begin; k <= ev.end; ++k) {
         if (on(k)) {
           o.detected = true;
@@ -225,7 +246,7 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
   EstimatorMetrics m;
   EstimatorCounts sum;
   std::vector<double> latencies;
-  int64_t strong = 0, strong_detected = 0, strong_observable_detected = 0;
+  int64_t strong = 0, strong_detected = 0, strong_observable_detected = 0, hidden_correct = 0;
   double free_s = 0, free_no_stop_s = 0;
   auto add = [](EstimatorCounts::Channel& a, const EstimatorCounts::Channel& b) {
     a.tp += b.tp, a.fp += b.fp, a.fn += b.fn, a.tn += b.tn;
@@ -245,6 +266,8 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
     add(sum.arm, c.arm);
     add(sum.hand, c.hand);
     sum.iso_n += c.iso_n, sum.iso_bounded += c.iso_bounded, sum.iso_exact += c.iso_exact;
+    m.hidden_arm_cycles += c.hidden_arm_cycles;
+    hidden_correct += c.hidden_arm_correct;
     sum.false_alarms += c.false_alarms, sum.false_alarms_no_stop += c.false_alarms_no_stop;
     for (int b = 0; b < kNoiseBins; ++b) {
       sum.noise_arm[static_cast<std::size_t>(b)] += c.noise_arm[static_cast<std::size_t>(b)];
@@ -257,14 +280,23 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
     free_s += static_cast<double>(c.free_cycles) * ep.period_s;
     free_no_stop_s += static_cast<double>(c.free_cycles_no_stop) * ep.period_s;
     for (std::size_t i = 0; i < ep.events.size() && i < c.outcomes.size(); ++i) {
-      if (c.outcomes[i].detected && c.outcomes[i].latency_ms >= 0)
-        latencies.push_back(static_cast<double>(c.outcomes[i].latency_ms));
+      const EventOutcome& o = c.outcomes[i];
+      if (o.detected && o.latency_ms >= 0) {
+        latencies.push_back(static_cast<double>(o.latency_ms));
+        if (o.latency_ms > settings.slow_latency_ms) {
+          ++m.slow_events;
+          if (o.visible_ms >= 0 && o.visible_ms <= ep.period_s * 1e3 + 1e-3) ++m.slow_events_visible_at_onset;
+        }
+      }
       if (ep.events[i].peak_N >= settings.strong_N) {
         ++strong;
-        if (c.outcomes[i].detected) ++strong_detected;
-        if (ep.events[i].channel == 2 || ep.events[i].peak_tau_Nm >= settings.observable_Nm) {
+        if (o.detected) ++strong_detected;
+        const bool visible = o.visible_ms >= 0;
+        if (!o.detected) ++m.missed_10N;
+        if (!o.detected && !visible) ++m.missed_10N_hidden;
+        if (visible) {
           ++m.events_10N_observable;
-          if (c.outcomes[i].detected) ++strong_observable_detected;
+          if (o.detected) ++strong_observable_detected;
         }
       }
     }
@@ -279,6 +311,9 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
   m.confusion = sum.confusion;
   m.cycles = total;
   m.channel_accuracy = ratio(static_cast<double>(diagonal), static_cast<double>(total));
+  m.channel_accuracy_visible = ratio(static_cast<double>(diagonal - hidden_correct), static_cast<double>(total - m.hidden_arm_cycles));
+  m.misclassified = total - diagonal;
+  m.hidden_misclassified = m.hidden_arm_cycles - hidden_correct;
   auto prf = [](const EstimatorCounts::Channel& c, double& p, double& r, double& f1) {
     p = ratio(static_cast<double>(c.tp), static_cast<double>(c.tp + c.fp));
     r = ratio(static_cast<double>(c.tp), static_cast<double>(c.tp + c.fn));

@@ -14,10 +14,16 @@
 //    time from the run's first cycle to the first such cycle, measured only when the channel was off in
 //    the cycle before the onset (an estimator already buzzing from noise has no latency to speak of).
 //    recall_10N: detected share of the events whose peak force is at least 10 N (both channels).
-//    recall_10N_observable (details.json, metrics.md): the same over the events a joint-torque estimator
-//    can see at all: hand events, and arm events whose true contact torque reaches observable_Nm on
-//    some joint (a push whose line of action passes near the joint axes loads the structure, not the
-//    motors).
+//    recall_10N_observable (details.json, metrics.md): the same over the events the estimator's
+//    isolation thresholds let it see: hand events, and arm events whose true contact torque reaches
+//    estimation.isolation_threshold on some joint in some cycle (a push whose line of action passes near
+//    the joint axes loads the structure, not the motors; the thresholds are what keeps the model's error
+//    from being read as contact).
+//  - HIDDEN arm cycles: truly active arm cycles whose true contact torque is under the estimator's
+//    isolation threshold on every joint. channel_accuracy_visible is channel_accuracy without them.
+//  - SLOW events: detected with a latency above slow_latency_ms (the p95 target); of them, those
+//    whose true torque already reached the thresholds within one period of the onset were slow because
+//    of the estimator's response, not because the contact built up slowly.
 //  - FALSE ALARM: the estimator's channel switches on in a contact-free cycle: no contact of any kind
 //    (geometric or force) in that cycle or the 0.2 s before it. false_alarms_per_min_stops counts them
 //    over all contact-free time; false_alarms_per_min leaves out the 0.5 s after each sudden stop (both
@@ -41,6 +47,7 @@
 //    0.25 N bins), what the 5 N threshold has to stay above.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -69,7 +76,8 @@ struct TruthCycle {
   bool touch_arm = false, touch_hand = false;  // any contact on the channel (geometry or force > 0)
   bool scripted_arm = false, scripted_hand = false;  // a scripted force acts on the channel
   float f_arm = 0, f_hand = 0;  // |resultant true force| per channel, N
-  float tau_arm_max = 0;        // max_i |τ_i| of the true arm contacts' joint torques, N·m
+  std::array<float, 6> tau_arm{};  // |τ_i| of the true arm contacts' joint torques, N·m
+  float tau_arm_max() const { return *std::max_element(tau_arm.begin(), tau_arm.end()); }
   int arm_joint = 0;            // joint moving the most distal arm link in contact (1..6), 0 none
   int motor_arm = -1, motor_hand = -1;  // motor the true normal calls for (0..3), -1 none
   // Strongest motor(s) the true contact force itself drives through the haptic map (mask as in
@@ -91,6 +99,9 @@ struct TruthEvent {
 struct EventOutcome {
   bool detected = false;
   float latency_ms = -1;  // detected events with the channel off before the onset; else -1
+  // From the onset to the first cycle whose true torque reaches the estimator's isolation threshold on
+  // some joint, ms; -1 never (a hidden event). Hand events and runs without thresholds: 0.
+  float visible_ms = 0;
 };
 
 // Raw counts of one estimator in one episode. Everything is a sum, so episodes add up exactly.
@@ -109,6 +120,7 @@ struct EstimatorCounts {
     int64_t alarms = 0, alarms_true = 0;               // runs of estimated activity, those touching a contact
   } arm, hand;
   int64_t iso_n = 0, iso_bounded = 0, iso_exact = 0;
+  int64_t hidden_arm_cycles = 0, hidden_arm_correct = 0;  // hidden cycles (see above), rightly classified
   int64_t false_alarms = 0, false_alarms_no_stop = 0;  // in contact-free cycles (without stop windows)
   int64_t free_cycles = 0, free_cycles_no_stop = 0;
   std::array<int64_t, kNoiseBins> noise_arm{}, noise_hand{};  // |f_est| in contact-free cycles
@@ -137,14 +149,19 @@ struct EpisodeResult {
 struct ScoringSettings {
   double threshold_N = 5.0;       // haptic_map.threshold
   double strong_N = 10.0;         // recall_10N
-  double observable_Nm = 1.0;     // recall_10N_observable: ~3x the calibrated joint model's residual RMS
+  double slow_latency_ms = 20.0;  // slow events
   int event_gap_cycles = 3;       // runs closer than this are one event/alarm
   double free_settle_s = 0.2;     // contact-free only this long after any contact
 };
 
-// Scores one episode: truth[k] and est[e][k] for cycles k = 0..n-1.
+// Per joint, N·m: an estimator's estimation.isolation_threshold.
+using IsolationThresholds = std::array<float, 6>;
+
+// Scores one episode: truth[k] and est[e][k] for cycles k = 0..n-1. thresholds[e]: estimator e's
+// isolation thresholds, for hidden cycles and events; none given: nothing is hidden.
 EpisodeResult score_episode(int index, const std::string& kind, double period_s, const std::vector<TruthCycle>& truth,
-                            const std::vector<std::vector<EstimatorCycle>>& est, const ScoringSettings& settings);
+                            const std::vector<std::vector<EstimatorCycle>>& est, const ScoringSettings& settings,
+                            const std::vector<IsolationThresholds>& thresholds = {});
 
 // The figures of one estimator over many episodes (NaN where undefined, e.g. no events).
 struct EstimatorMetrics {
@@ -161,6 +178,10 @@ struct EstimatorMetrics {
   int64_t cycles = 0, events = 0, events_10N = 0, false_alarms = 0, latency_samples = 0;
   double recall_10N_observable = 0;
   int64_t events_10N_observable = 0;
+  double channel_accuracy_visible = 0;
+  int64_t hidden_arm_cycles = 0, misclassified = 0, hidden_misclassified = 0;
+  int64_t missed_10N = 0, missed_10N_hidden = 0;  // >= 10 N events not detected, and those hidden
+  int64_t slow_events = 0, slow_events_visible_at_onset = 0;
   double free_minutes = 0, free_minutes_no_stop = 0;
 };
 
