@@ -7,7 +7,8 @@
 Writes, next to this script (or to --out-dir):
   reach_clutch.csv         reaching into the clutter with clutch presses: clutch, move, release, move
                            the hand back, clutch again (Eq. 5 adds up the clutched strokes)
-  grasp_lift.csv           a shorter reach, then g_h ramps to 0.8*pi (the SoftHand closes), then a lift
+  grasp_lift.csv           the default trial: a reach past the foam wall to the ball of soft_target_a, then
+                           g_h ramps to 0.8*pi (the SoftHand closes), then a lift
   reach_clutch_leap.jsonl  the reach again as Leap v6 frames (device frame, mm, clutch as pinch), the
                            format `haptel record leap` writes; tests check it plays exactly like the CSV
   sweep_loop.csv           one clutched closed loop of the hand down among the obstacles and back to
@@ -220,12 +221,19 @@ def main():
                     help="total end-effector displacement of the reach, in H (= in E), m")
     ap.add_argument("--strokes", type=int, default=3, help="clutched strokes the reach is split into")
     ap.add_argument("--approach-H", type=vec3, default=(0.0, 0.0, 0.0),
-                    help="a first clutched stroke before the reach and the grasp (e.g. over an obstacle), in H, m")
-    ap.add_argument("--grasp-displacement-H", type=vec3, default=(0.0, 0.06, 0.24),
-                    help="reach before the grasp, in H, m")
-    ap.add_argument("--grasp-strokes", type=int, default=2)
-    ap.add_argument("--lift-H", type=vec3, default=(0.0, -0.15, 0.0),
-                    help="lift after the grasp, in H, m (palm down: up is -y_H)")
+                    help="a first clutched stroke before the reach (e.g. over an obstacle), in H, m")
+    # The grasp's path, in H (= E at the start pose: x down, y to the robot's left, z forward): a first
+    # stroke down and slightly back, still clear of soft_target_a's foam wall, then one to where the palm
+    # is over the ball (the palm lies ~9 cm ahead of the end effector), the hand pushing the wall aside.
+    # Found by a search over the first stroke's end in the simulated scene. The trial succeeds on seeds
+    # 1-10, and still on seeds 1-4 with the first stroke's end moved 1 cm along any axis.
+    ap.add_argument("--grasp-approach-H", type=vec3, default=(0.165, 0.035, -0.05),
+                    help="the grasp's first clutched stroke, in H, m (0,0,0: none)")
+    ap.add_argument("--grasp-displacement-H", type=vec3, default=(0.155, -0.31, 0.10),
+                    help="reach after that stroke, before the grasp, in H, m")
+    ap.add_argument("--grasp-strokes", type=int, default=1)
+    ap.add_argument("--lift-H", type=vec3, default=(-0.15, 0.0, 0.0),
+                    help="lift after the grasp, in H, m (up is -x_E at the start pose)")
     ap.add_argument("--g-open", type=float, default=0.10, help="relaxed index, rad")
     ap.add_argument("--g-closed-fraction", type=float, default=0.8, help="closed g_h as a fraction of pi")
     ap.add_argument("--rate", type=float, default=50.0, help="CSV samples per second")
@@ -252,10 +260,11 @@ def main():
                     ("start_L_m", fmt3(a.start_L)), ("g_h_rad", "%g" % a.g_open)]
 
     # Reach, close the hand (Eq. 1 angle up to 0.8 pi), lift, release the clutch with the hand closed.
+    grasp_approach = any(abs(c) > 0 for c in a.grasp_approach_H)
     grasp = Timeline(a.start_L, a.g_open)
     grasp.hold(1.0)
-    if approach:
-        reach_strokes(grasp, a.approach_H, 1, a.move_s, a.return_s)
+    if grasp_approach:
+        reach_strokes(grasp, a.grasp_approach_H, 1, a.move_s, a.return_s)
     reach_strokes(grasp, a.grasp_displacement_H, a.grasp_strokes, a.move_s, a.return_s)
     grasp.set_clutch(True)
     grasp.hold(0.3)
@@ -266,8 +275,8 @@ def main():
     grasp.hold(1.0)
     grasp.set_clutch(False)
     grasp.hold(1.0)
-    grasp_params = [("displacement_H_m", fmt3(add(a.approach_H, a.grasp_displacement_H))),
-                    ("strokes", a.grasp_strokes + (1 if approach else 0)),
+    grasp_params = [("displacement_H_m", fmt3(add(a.grasp_approach_H, a.grasp_displacement_H))),
+                    ("strokes", a.grasp_strokes + (1 if grasp_approach else 0)),
                     ("lift_H_m", fmt3(a.lift_H)), ("g_h_closed_rad", "%.6f" % g_closed),
                     ("start_L_m", fmt3(a.start_L))]
 

@@ -89,33 +89,42 @@ TEST(Cli, DefaultSimulatedTrialLeavesLogAndSummary) {
   fs::remove_all(out);
 }
 
-TEST(Cli, TheShippedRecordingDrivesTheRobotToTheBallArea) {
-  // The default trial: the recorded operator reaches over the foam wall towards the ball hidden behind
-  // it (soft_target_a: ball at x 0.70, y -0.17, on the table). "The ball area": the end effector comes
-  // within 5 cm of the ball horizontally and below 0.35 m (it starts 0.42 m up, 0.31 m away).
-  const fs::path out = scratch("ball_area");
-  const Result r = haptel("run --out " + out.string() + " --duration 15 -q");
+TEST(Cli, TheDefaultTrialGraspsTheHiddenBallAndLiftsIt) {
+  // The default trial (no CONFIG): the recorded operator reaches past the foam wall of soft_target_a, the
+  // hand pushing it aside (a hand contact: the forearm channel, never the upper arm's), closes the
+  // SoftHand on the ball and lifts it: success is the ball held >= 5 cm above the table for 1 s, which
+  // the simulation decides (its contacts and the ball's height), not the estimators.
+  const fs::path out = scratch("grasp");
+  const Result r = haptel("run --fast --out " + out.string() + " -q");
   ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream js(out / "summary.json");
+  const auto s = nlohmann::json::parse(js);
+  EXPECT_EQ(s["outcome"], "success");
+  ASSERT_TRUE(s["completion_time_s"].is_number());
+  EXPECT_GT(s["completion_time_s"].get<double>(), 8.0);   // after the reach, the closing and the lift
+  EXPECT_LT(s["completion_time_s"].get<double>(), 13.0);  // the recording's length
+  EXPECT_GT(s["true_max_f_w_norm"].get<double>(), 5.0) << "the hand touches the wall and holds the ball";
   std::ifstream log(out / "log.csv");
   std::string header;
   std::getline(log, header);
   std::vector<std::string> names;
   std::stringstream hs(header);
   for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
-  auto column = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
-  const auto ix = column("E_x"), iy = column("E_y"), iz = column("E_z");
-  ASSERT_LT(static_cast<std::size_t>(iz), names.size());
-  double closest = 1e9, start = -1;
+  auto column = [&](const std::string& n) { return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin()); };
+  const std::size_t fa = column("fa_on"), ua = column("ua_on"), hand = column("gt_hand");
+  ASSERT_LT(std::max({fa, ua, hand}), names.size());
+  int forearm_on = 0, upper_on = 0, hand_contact = 0;
   for (std::string line; std::getline(log, line);) {
     std::vector<double> v;
     std::stringstream ls(line);
     for (std::string c; std::getline(ls, c, ',');) v.push_back(c.empty() ? 0.0 : std::stod(c));
-    const double d = std::hypot(v[ix] - 0.70, v[iy] + 0.17);
-    if (start < 0) start = d;
-    if (v[iz] < 0.35) closest = std::min(closest, d);
+    forearm_on += v[fa] > 0;
+    upper_on += v[ua] > 0;
+    hand_contact += v[hand] > 0;
   }
-  EXPECT_GT(start, 0.25);
-  EXPECT_LT(closest, 0.05);
+  EXPECT_GT(hand_contact, 100);
+  EXPECT_GT(forearm_on, 50);
+  EXPECT_EQ(upper_on, 0);
   fs::remove_all(out);
 }
 
