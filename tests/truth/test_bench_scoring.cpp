@@ -361,6 +361,12 @@ TEST(BenchScoring, RawFileRoundTripsExactly) {
   EXPECT_EQ(back.episodes.front().estimators.front().hidden_arm_cycles, 5);
   EXPECT_FLOAT_EQ(back.episodes.front().estimators.front().outcomes.front().visible_ms, 40.0f);
   EXPECT_THROW(parse_raw_json("{\"format\": \"other\"}", "test"), BenchError);
+  try {
+    parse_raw_json("{\"format\": \"haptel-bench-contacts-raw/1\"}", "old.json");
+    ADD_FAILURE() << "a raw file of the previous format was read";
+  } catch (const BenchError& error) {
+    EXPECT_NE(std::string(error.what()).find("another version of haptel"), std::string::npos) << error.what();
+  }
   EXPECT_THROW(parse_raw_json("not json", "test"), BenchError);
 }
 

@@ -164,9 +164,12 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
   ContactBenchRun run;
   try {
     const json root = json::parse(text);
-    if (root.value("format", "") != kRawFormat)
-      throw BenchError("not a raw file of `haptel bench contacts` (format '" + root.value("format", "") + "', expected '" +
-                       kRawFormat + "')");
+    const std::string format = root.value("format", "");
+    if (format.rfind("haptel-bench-contacts-raw/", 0) == 0 && format != kRawFormat)
+      throw BenchError("written by another version of haptel (format '" + format + "', this one reads '" + kRawFormat +
+                       "'): run that shard again with this version");
+    if (format != kRawFormat)
+      throw BenchError("not a raw file of `haptel bench contacts` (format '" + format + "', expected '" + kRawFormat + "')");
     run.seed = root.at("seed").get<uint64_t>();
     run.n = root.at("n").get<int>();
     run.shards = root.at("shards").get<std::string>();

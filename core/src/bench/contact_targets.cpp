@@ -67,10 +67,13 @@ std::vector<TargetCheck> target_checks(const ContactBenchRun& run, const std::ve
   out.push_back(fa);
 
   const double period_ms = run.episodes.empty() ? 0.0 : run.episodes.front().period_s * 1e3;
-  TargetCheck lat = check("latency_p95_ms", m.latency_p95_ms, 20.0, false, "<= 20 ms", format("%.0f ms", m.latency_p95_ms));
+  // The p95 bound is also where scoring calls an event slow.
+  const double slow_ms = run.scoring.slow_latency_ms;
+  TargetCheck lat = check("latency_p95_ms", m.latency_p95_ms, slow_ms, false, "<= " + format("%.0f", slow_ms) + " ms",
+                          format("%.0f ms", m.latency_p95_ms));
   judge(lat, "%.0f ms", 1.0);
   lat.why = count(m.slow_events) + " of the " + count(m.latency_samples) + " timed events took longer than " +
-            format("%.0f", run.scoring.slow_latency_ms) + " ms; in " + count(m.slow_events_visible_at_onset) +
+            format("%.0f", slow_ms) + " ms; in " + count(m.slow_events_visible_at_onset) +
             " of them the true joint torque reached the isolation thresholds within one period (" +
             format("%.0f", period_ms) +
             " ms) of the onset: the estimator's response (the observer's first-order lag, 1/K_O, and its sampling "
