@@ -258,10 +258,16 @@ TEST(ContactBench, SmallRunCountsAddUp) {
                           "\"isolation_accuracy\"", "\"force_rmse_arm_N\"", "\"force_rmse_hand_N\"",
                           "\"direction_accuracy\"", "\"confusion\""})
     EXPECT_NE(ss.str().find(key), std::string::npos) << key;
-  // events.csv: a header and one line per event.
+  // events.csv: a header and one line per event, three columns per estimator after the event's ten.
   std::ifstream csv(dir / "events.csv");
   int lines = 0;
-  for (std::string line; std::getline(csv, line);) ++lines;
+  for (std::string line; std::getline(csv, line);) {
+    if (lines == 0) {
+      EXPECT_NE(line.find(",momentum_observer_torque_visible_ms"), std::string::npos) << line;
+    }
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 9 + 3 * 3) << line;
+    ++lines;
+  }
   EXPECT_EQ(lines, 1 + events);
   fs::remove_all(dir);
 }

@@ -333,7 +333,7 @@ std::string details_json(const ContactBenchRun& run) {
 std::string events_csv(const ContactBenchRun& run) {
   std::ostringstream out;
   out << "episode,kind,event,channel,source,joint,onset_s,duration_s,peak_force_N,peak_joint_torque_Nm";
-  for (const auto& e : run.estimators) out << "," << e << "_detected," << e << "_latency_ms";
+  for (const auto& e : run.estimators) out << "," << e << "_detected," << e << "_latency_ms," << e << "_torque_visible_ms";
   out << "\n";
   char buf[64];
   for (const auto& ep : run.episodes) {
@@ -349,6 +349,11 @@ std::string events_csv(const ContactBenchRun& run) {
         out << "," << (o.detected ? 1 : 0) << ",";
         if (o.detected && o.latency_ms >= 0) {
           std::snprintf(buf, sizeof buf, "%.0f", static_cast<double>(o.latency_ms));
+          out << buf;
+        }
+        out << ",";
+        if (o.visible_ms >= 0) {  // empty: a hidden event
+          std::snprintf(buf, sizeof buf, "%.0f", static_cast<double>(o.visible_ms));
           out << buf;
         }
       }
