@@ -128,6 +128,37 @@ TEST(Cli, TheDefaultTrialGraspsTheHiddenBallAndLiftsIt) {
   fs::remove_all(out);
 }
 
+TEST(Cli, TheShippedReachRecordingDrivesTheRobotToTheBallArea) {
+  // The default trial with the other shipped recording, reach_clutch.csv: the operator reaches over the
+  // foam wall towards the ball hidden behind it (soft_target_a: ball at x 0.70, y -0.17, on the table)
+  // and no further. "The ball area": the end effector comes within 5 cm of the ball horizontally and
+  // below 0.35 m (it starts 0.42 m up, 0.31 m away).
+  const fs::path out = scratch("ball_area");
+  const Result r = haptel("run --fast --set input.file=recordings/reach_clutch.csv --out " + out.string() + " --duration 15 -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream log(out / "log.csv");
+  std::string header;
+  std::getline(log, header);
+  std::vector<std::string> names;
+  std::stringstream hs(header);
+  for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
+  auto column = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
+  const auto ix = column("E_x"), iy = column("E_y"), iz = column("E_z");
+  ASSERT_LT(static_cast<std::size_t>(iz), names.size());
+  double closest = 1e9, start = -1;
+  for (std::string line; std::getline(log, line);) {
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(c.empty() ? 0.0 : std::stod(c));
+    const double d = std::hypot(v[ix] - 0.70, v[iy] + 0.17);
+    if (start < 0) start = d;
+    if (v[iz] < 0.35) closest = std::min(closest, d);
+  }
+  EXPECT_GT(start, 0.25);
+  EXPECT_LT(closest, 0.05);
+  fs::remove_all(out);
+}
+
 TEST(Cli, ReportReadsTheSummary) {
   const fs::path out = scratch("report");
   ASSERT_EQ(haptel("run " + std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/fake.yaml --out " + out.string() +
