@@ -9,11 +9,13 @@ description: "Paper Sec. IV: grasp the ball hidden among soft obstacles (target 
 backend: {plugin: ur_rtde, host: 192.168.1.102, ft_host: 192.168.1.1}
 input:
   plugin: recorded_poses
-  file: recordings/reach_clutch.csv
+  file: recordings/grasp_lift.csv
 haptics:
   - plugin: virtual_armband  # sites forearm (hand/wrist contacts) and upper_arm (arm contacts)
     period_s: 0.2            # paper: a 4-byte packet every 200 ms
 scene: scenes/soft_target_a.yaml
+estimation:
+  estimator: momentum_observer
 robot:
   urdf: urdf/ur5.urdf
 run:

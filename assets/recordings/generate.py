@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Generates the operator-hand recordings that drive the default trial (plain Python 3 stdlib).
 
-    python3 assets/recordings/generate.py                      # rewrite the three shipped files
+    python3 assets/recordings/generate.py                      # write the four recordings here
     python3 assets/recordings/generate.py --reach-displacement-H 0.05,0.04,0.40 --strokes 4
 
-Writes, next to this script (or to --out-dir):
+Writes, next to this script (or to --out-dir); the defaults reproduce the shipped grasp_lift.csv and
+sweep_loop.csv, while the shipped reach_clutch.csv and its Leap version were written by an earlier version
+of this script (their header lines give the parameters), so write those elsewhere with --out-dir:
   reach_clutch.csv         reaching into the clutter with clutch presses: clutch, move, release, move
                            the hand back, clutch again (Eq. 5 adds up the clutched strokes)
   grasp_lift.csv           the default trial: a reach past the foam wall to the ball of soft_target_a, then

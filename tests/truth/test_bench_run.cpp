@@ -232,7 +232,14 @@ TEST(ContactBench, SmallRunCountsAddUp) {
     EXPECT_LE(m.missed_10N_hidden, m.missed_10N);
     // Hidden events can still be detected (by noise); the undetected ones are among them.
     EXPECT_LE(m.missed_10N_hidden, m.events_10N - m.events_10N_observable);
-    EXPECT_LE(m.slow_events_visible_at_onset, m.slow_events);
+    EXPECT_LE(m.slow_arm_events_visible_at_onset, m.slow_arm_events);
+    EXPECT_LE(m.slow_arm_events, m.slow_events);
+    // Isolation gates only the momentum observer's arm channel (contact_point); the Eq. 13 maps render
+    // whatever τ_k is, so nothing is hidden from the static estimators.
+    EXPECT_EQ(m.isolation_gated, run.estimators[e] == "momentum_observer") << run.estimators[e];
+    if (!m.isolation_gated) {
+      EXPECT_EQ(m.hidden_arm_cycles, 0);
+    }
   }
   // The output files, with the keys.
   const fs::path dir = fs::temp_directory_path() / "haptel_test_bench_small";

@@ -229,6 +229,7 @@ namespace {
 //  A, cycles 10-19, 20 N: joint 2 carries 1.4 N·m in 10-12 (hidden), 2.0 from 13 on; on from 15.
 //  B, cycles 30-37, 12 N: 1.0 N·m on joint 1 and 0.3 on joint 6, under both thresholds: hidden, missed.
 //  C, cycles 45-50, 15 N: 0.5 N·m on joint 5 from the onset; on from 48.
+// And a hand event D, cycles 53-58, 12 N: the forearm channel on from 56 (slow, but not the arm's).
 struct ThreeArmEvents {
   std::vector<TruthCycle> truth = std::vector<TruthCycle>(60, quiet());
   std::vector<EstimatorCycle> e = std::vector<EstimatorCycle>(60, est(false, false));
@@ -245,6 +246,11 @@ struct ThreeArmEvents {
     push(30, 37, 12.0f, 1, {1.0f, 0, 0, 0, 0, 0.3f});
     push(45, 50, 15.0f, 5, {0, 0, 0, 0, 0.5f, 0});
     for (int k : {15, 16, 17, 18, 19, 48, 49, 50}) e[static_cast<std::size_t>(k)] = est(true, false, 14.0f);
+    for (int k = 53; k <= 58; ++k) {
+      truth[static_cast<std::size_t>(k)].touch_hand = true;
+      truth[static_cast<std::size_t>(k)].f_hand = 12.0f;
+      if (k >= 56) e[static_cast<std::size_t>(k)] = est(false, true, 0.0f, 11.0f);
+    }
   }
 };
 
@@ -255,8 +261,9 @@ TEST(BenchScoring, HiddenCyclesAndEventsFollowTheEstimatorsThresholds) {
   ScoringSettings s;
   const EpisodeResult r = score_episode(0, "scripted", kDt, x.truth, {x.e}, s, {x.thresholds});
   const EstimatorCounts& c = r.estimators[0];
-  ASSERT_EQ(c.outcomes.size(), 3u);
-  EXPECT_EQ(c.hidden_arm_cycles, 3 + 8);  // A's first three, all of B
+  ASSERT_EQ(c.outcomes.size(), 4u);
+  EXPECT_TRUE(c.isolation_gated);
+  EXPECT_EQ(c.hidden_arm_cycles, 3 + 8);  // A's first three (1.4 N·m is within 1.5), all of B
   EXPECT_EQ(c.hidden_arm_correct, 0);     // the estimator is off in all of them
   EXPECT_FLOAT_EQ(c.outcomes[0].visible_ms, 24.0f);  // A: from cycle 13
   EXPECT_FLOAT_EQ(c.outcomes[0].latency_ms, 40.0f);
@@ -264,27 +271,34 @@ TEST(BenchScoring, HiddenCyclesAndEventsFollowTheEstimatorsThresholds) {
   EXPECT_FALSE(c.outcomes[1].detected);
   EXPECT_FLOAT_EQ(c.outcomes[2].visible_ms, 0.0f);
   EXPECT_FLOAT_EQ(c.outcomes[2].latency_ms, 24.0f);
+  EXPECT_FLOAT_EQ(c.outcomes[3].visible_ms, 0.0f);  // D: the hand's sensor, no thresholds
+  EXPECT_FLOAT_EQ(c.outcomes[3].latency_ms, 24.0f);
 
   const EstimatorMetrics m = compute_metrics({r}, 0, s);
-  // Misclassified: A 10-14, B 30-37, C 45-47 = 16 of 60; 11 of them hidden.
-  EXPECT_EQ(m.misclassified, 16);
+  // Misclassified: A 10-14, B 30-37, C 45-47, D 53-55 = 19 of 60; 11 of them hidden.
+  EXPECT_EQ(m.misclassified, 19);
   EXPECT_EQ(m.hidden_misclassified, 11);
-  EXPECT_NEAR(m.channel_accuracy, 44.0 / 60.0, 1e-12);
-  EXPECT_NEAR(m.channel_accuracy_visible, 44.0 / 49.0, 1e-12);
+  EXPECT_NEAR(m.channel_accuracy, 41.0 / 60.0, 1e-12);
+  EXPECT_NEAR(m.channel_accuracy_visible, 41.0 / 49.0, 1e-12);
   EXPECT_EQ(m.missed_10N, 1);
   EXPECT_EQ(m.missed_10N_hidden, 1);
-  EXPECT_EQ(m.events_10N_observable, 2);
-  EXPECT_NEAR(m.recall_10N, 2.0 / 3.0, 1e-12);
+  EXPECT_EQ(m.events_10N_observable, 3);  // A, C and the hand's D
+  EXPECT_NEAR(m.recall_10N, 3.0 / 4.0, 1e-12);
   EXPECT_NEAR(m.recall_10N_observable, 1.0, 1e-12);
-  // Slow (> 20 ms): A (40 ms, torque there only after 24 ms) and C (24 ms, torque there at the onset).
-  EXPECT_EQ(m.slow_events, 2);
-  EXPECT_EQ(m.slow_events_visible_at_onset, 1);
+  // Slow (> 20 ms): A (40 ms, torque there only after 24 ms), C (24 ms, torque there at the onset) and
+  // the hand's D (24 ms), which says nothing of joint torques.
+  EXPECT_EQ(m.slow_events, 3);
+  EXPECT_EQ(m.slow_arm_events, 2);
+  EXPECT_EQ(m.slow_arm_events_visible_at_onset, 1);
 
-  // Without thresholds nothing is hidden: every arm event is visible from its onset.
+  // Without thresholds (an estimator isolation does not gate) nothing is hidden: every arm event is
+  // visible from its onset.
   const EpisodeResult plain = score_episode(0, "scripted", kDt, x.truth, {x.e}, s);
+  EXPECT_FALSE(plain.estimators[0].isolation_gated);
   EXPECT_EQ(plain.estimators[0].hidden_arm_cycles, 0);
   const EstimatorMetrics mp = compute_metrics({plain}, 0, s);
-  EXPECT_EQ(mp.slow_events_visible_at_onset, 2);
+  EXPECT_FALSE(mp.isolation_gated);
+  EXPECT_EQ(mp.slow_arm_events_visible_at_onset, 2);
   EXPECT_EQ(mp.missed_10N_hidden, 0);
   EXPECT_NEAR(mp.channel_accuracy_visible, mp.channel_accuracy, 1e-12);
 }
@@ -302,23 +316,24 @@ TEST(BenchScoring, TargetChecksSayByHowMuchAndWhy) {
   ASSERT_EQ(t.size(), 6u);
   auto has = [](const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; };
   EXPECT_EQ(t[0].metric, "channel_accuracy");
-  EXPECT_NEAR(t[0].value, 44.0 / 60.0, 1e-12);
+  EXPECT_NEAR(t[0].value, 41.0 / 60.0, 1e-12);
   ASSERT_TRUE(t[0].met.has_value());
   EXPECT_FALSE(*t[0].met);
-  EXPECT_EQ(t[0].margin, "missed by 25.67 points");  // 99 - 73.33
-  EXPECT_TRUE(has(t[0].why, "11 of the 16 misclassified cycles")) << t[0].why;
-  EXPECT_TRUE(has(t[0].why, "89.80 %")) << t[0].why;  // 44 / 49
+  EXPECT_EQ(t[0].margin, "missed by 30.67 points");  // 99 - 68.33
+  EXPECT_TRUE(has(t[0].why, "11 of the 19 misclassified cycles")) << t[0].why;
+  EXPECT_TRUE(has(t[0].why, "83.67 %")) << t[0].why;  // 41 / 49
   EXPECT_EQ(t[1].metric, "recall_10N");
   EXPECT_TRUE(has(t[1].why, "1 of the 1 missed")) << t[1].why;
-  EXPECT_TRUE(has(t[1].why, "over the 2 events that reach them, recall is 100.00 %")) << t[1].why;
+  EXPECT_TRUE(has(t[1].why, "over the 3 events that reach them, recall is 100.00 %")) << t[1].why;
   EXPECT_EQ(t[2].metric, "false_alarms_per_min_stops");
   ASSERT_TRUE(t[2].met.has_value());
   EXPECT_TRUE(*t[2].met);  // no alarm at all
   EXPECT_TRUE(t[2].margin.empty());
   EXPECT_EQ(t[3].metric, "latency_p95_ms");
-  EXPECT_NEAR(t[3].value, 24.0 + 0.95 * 16.0, 1e-4);
-  EXPECT_EQ(t[3].margin, "missed by 19 ms");
-  EXPECT_TRUE(has(t[3].why, "2 of the 2 timed events took longer than 20 ms; in 1 of them")) << t[3].why;
+  EXPECT_NEAR(t[3].value, 24.0 + 0.9 * 16.0, 1e-4);  // of 24, 24, 40
+  EXPECT_EQ(t[3].margin, "missed by 18 ms");
+  EXPECT_TRUE(has(t[3].why, "3 of the 3 timed events took longer than 20 ms, 2 of them on the arm; in 1 of those"))
+      << t[3].why;
   EXPECT_EQ(t[4].metric, "direction_accuracy");
   EXPECT_FALSE(t[4].met.has_value());  // no cycle had a called-for motor: undefined, not judged
   EXPECT_EQ(t[5].metric, "wall_s");
@@ -352,13 +367,15 @@ TEST(BenchScoring, RawFileRoundTripsExactly) {
   run.wall_s = 1.25;
   for (int k = 20; k < 25; ++k) truth[static_cast<std::size_t>(k)].tau_arm[4] = 0.2f;  // hidden at first
   for (int k = 25; k < 40; ++k) truth[static_cast<std::size_t>(k)].tau_arm[4] = 0.9f;
-  run.episodes.push_back(score_episode(2, "scripted", kDt, truth, {e}, run.scoring, {{1.5f, 1.5f, 1.5f, 0.4f, 0.4f, 0.4f}}));
+  const IsolationThresholds thresholds{1.5f, 1.5f, 1.5f, 0.4f, 0.4f, 0.4f};
+  run.episodes.push_back(score_episode(2, "scripted", kDt, truth, {e}, run.scoring, {thresholds}));
   const ContactBenchRun back = parse_raw_json(raw_json(run), "test");
   EXPECT_EQ(raw_json(back), raw_json(run));
   EXPECT_EQ(metrics_json(back), metrics_json(run));
   EXPECT_EQ(details_json(back), details_json(run));
   EXPECT_EQ(back.episodes.front().direction_ceiling.arm_ok, 7);
   EXPECT_EQ(back.episodes.front().estimators.front().hidden_arm_cycles, 5);
+  EXPECT_TRUE(back.episodes.front().estimators.front().isolation_gated);
   EXPECT_FLOAT_EQ(back.episodes.front().estimators.front().outcomes.front().visible_ms, 40.0f);
   EXPECT_THROW(parse_raw_json("{\"format\": \"other\"}", "test"), BenchError);
   try {

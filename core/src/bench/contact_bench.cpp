@@ -188,10 +188,15 @@ class Worker {
       for (const auto& [key, value] : s.opt.estimator_overrides) values_.back().set(key, value);
     }
     haptic_ = stages::read_pipeline_config(values_.front()).haptic;
+    // Hidden contacts exist only for an arm channel that isolation gates (the Eq. 13 maps render τ_k
+    // whatever its size).
     for (const auto& v : values_) {
-      const Vector6 th = stages::read_pipeline_config(v).estimation.isolation_threshold;
-      IsolationThresholds t{};
-      for (int j = 0; j < 6; ++j) t[static_cast<std::size_t>(j)] = static_cast<float>(th[j]);
+      const stages::StaticEstimatorConfig est = stages::read_pipeline_config(v).estimation;
+      std::optional<IsolationThresholds> t;
+      if (est.arm_wrench_map == stages::ArmWrenchMap::ContactPoint || est.arm_wrench_map == stages::ArmWrenchMap::ContactLink) {
+        t.emplace();
+        for (int j = 0; j < 6; ++j) (*t)[static_cast<std::size_t>(j)] = static_cast<float>(est.isolation_threshold[j]);
+      }
       thresholds_.push_back(t);
     }
     // The ground truth's defaults, but distances are only needed near contact here (the benchmark scores
@@ -420,7 +425,7 @@ class Worker {
   truth::SceneShape table_;
   EpisodePlanner planner_;
   std::vector<config::Values> values_;
-  std::vector<IsolationThresholds> thresholds_;  // per estimator, for hidden contacts
+  std::vector<std::optional<IsolationThresholds>> thresholds_;  // per estimator, for hidden contacts
   truth::TruthConfig truth_config_;
   std::vector<truth::RobotShape> robot_shapes_;
   stages::HapticMapConfig haptic_;

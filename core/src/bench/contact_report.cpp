@@ -123,7 +123,7 @@ std::string raw_json(const ContactBenchRun& run) {
                       {"arm", channel_json(c.arm)},
                       {"hand", channel_json(c.hand)},
                       {"iso", {c.iso_n, c.iso_bounded, c.iso_exact}},
-                      {"hidden", {c.hidden_arm_cycles, c.hidden_arm_correct}},
+                      {"hidden", {c.isolation_gated, c.hidden_arm_cycles, c.hidden_arm_correct}},
                       {"alarms", {c.false_alarms, c.false_alarms_no_stop, c.free_cycles, c.free_cycles_no_stop}},
                       {"noise_arm", sparse(c.noise_arm)},
                       {"noise_hand", sparse(c.noise_hand)},
@@ -205,7 +205,8 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
         c.hand = channel_from(jc.at("hand"));
         const auto& iso = jc.at("iso");
         c.iso_n = iso.at(0), c.iso_bounded = iso.at(1), c.iso_exact = iso.at(2);
-        c.hidden_arm_cycles = jc.at("hidden").at(0), c.hidden_arm_correct = jc.at("hidden").at(1);
+        const auto& hidden = jc.at("hidden");
+        c.isolation_gated = hidden.at(0).get<bool>(), c.hidden_arm_cycles = hidden.at(1), c.hidden_arm_correct = hidden.at(2);
         const auto& fa = jc.at("alarms");
         c.false_alarms = fa.at(0), c.false_alarms_no_stop = fa.at(1), c.free_cycles = fa.at(2), c.free_cycles_no_stop = fa.at(3);
         c.noise_arm = dense(jc.at("noise_arm"));
@@ -300,7 +301,9 @@ std::string details_json(const ContactBenchRun& run) {
         {"channel_accuracy_visible", num(m.channel_accuracy_visible)},
         {"misclassified_cycles", m.misclassified},       {"hidden_arm_cycles", m.hidden_arm_cycles},
         {"hidden_misclassified_cycles", m.hidden_misclassified},
-        {"slow_events", m.slow_events},                  {"slow_events_visible_at_onset", m.slow_events_visible_at_onset},
+        {"isolation_gated", m.isolation_gated},
+        {"slow_events", m.slow_events},                  {"slow_arm_events", m.slow_arm_events},
+        {"slow_arm_events_visible_at_onset", m.slow_arm_events_visible_at_onset},
         {"confusion", confusion_json(m.confusion)}};
   }
   ordered_json kinds_j = ordered_json::object();
@@ -352,7 +355,7 @@ std::string events_csv(const ContactBenchRun& run) {
           out << buf;
         }
         out << ",";
-        if (o.visible_ms >= 0) {  // empty: a hidden event
+        if (ev.channel == 1 && c.isolation_gated) {  // else empty: the thresholds do not apply; -1: hidden
           std::snprintf(buf, sizeof buf, "%.0f", static_cast<double>(o.visible_ms));
           out << buf;
         }
@@ -399,16 +402,19 @@ std::string metrics_markdown(const ContactBenchRun& run) {
   md << "---|\n";
   using M = EstimatorMetrics;
   row("channel accuracy (per cycle)", ">= 99 %", [](const M& m) { return pct(m.channel_accuracy); });
-  row("channel accuracy without hidden arm cycles (true torque under the isolation thresholds)", "",
-      [](const M& m) { return pct(m.channel_accuracy_visible) + " (" + std::to_string(m.hidden_arm_cycles) + " hidden)"; });
+  // Hidden contacts exist only for estimators that isolation gates: "–" for the others.
+  row("channel accuracy without hidden arm cycles (true torque within the isolation thresholds)", "", [](const M& m) {
+    return m.isolation_gated ? pct(m.channel_accuracy_visible) + " (" + std::to_string(m.hidden_arm_cycles) + " hidden)" : "–";
+  });
   row("precision arm / hand (per cycle)", "", [](const M& m) { return pct(m.precision_arm) + " / " + pct(m.precision_hand); });
   row("recall arm / hand (per cycle)", "", [](const M& m) { return pct(m.recall_arm) + " / " + pct(m.recall_hand); });
   row("F1 arm / hand (per cycle)", "", [](const M& m) { return pct(m.f1_arm) + " / " + pct(m.f1_hand); });
   row("event precision arm / hand", "", [](const M& m) { return pct(m.event_precision_arm) + " / " + pct(m.event_precision_hand); });
   row("event recall arm / hand", "", [](const M& m) { return pct(m.event_recall_arm) + " / " + pct(m.event_recall_hand); });
   row("recall, events >= 10 N", ">= 99 %", [](const M& m) { return pct(m.recall_10N) + " (" + std::to_string(m.events_10N) + ")"; });
-  row("recall, events >= 10 N whose true joint torque reaches the isolation threshold", "",
-      [](const M& m) { return pct(m.recall_10N_observable) + " (" + std::to_string(m.events_10N_observable) + ")"; });
+  row("recall, events >= 10 N whose true joint torque exceeds the isolation threshold", "", [](const M& m) {
+    return m.isolation_gated ? pct(m.recall_10N_observable) + " (" + std::to_string(m.events_10N_observable) + ")" : "–";
+  });
   row("recall, cycles >= 10 N", "", [](const M& m) { return pct(m.recall_10N_cycles); });
   row("false alarms / min, smooth motion", "", [](const M& m) { return fixed(m.false_alarms_per_min, 3); });
   row("false alarms / min, incl. sudden stops", "<= 0.1", [](const M& m) {

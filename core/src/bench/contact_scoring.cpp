@@ -54,7 +54,7 @@ const char* class_name(int c) {
 
 EpisodeResult score_episode(int index, const std::string& kind, double period_s, const std::vector<TruthCycle>& truth,
                             const std::vector<std::vector<EstimatorCycle>>& est, const ScoringSettings& settings,
-                            const std::vector<IsolationThresholds>& thresholds) {
+                            const std::vector<std::optional<IsolationThresholds>>& thresholds) {
   EpisodeResult r;
   r.index = index;
   r.kind = kind;
@@ -115,11 +115,12 @@ EpisodeResult score_episode(int index, const std::string& kind, double period_s,
     const auto& series = est[ei];
     EstimatorCounts c;
     auto E = [&](int k) -> const EstimatorCycle& { return series[static_cast<std::size_t>(k)]; };
-    const IsolationThresholds* iso_th = ei < thresholds.size() ? &thresholds[ei] : nullptr;
-    auto hidden = [&](int k) {
+    const IsolationThresholds* iso_th = ei < thresholds.size() && thresholds[ei] ? &*thresholds[ei] : nullptr;
+    c.isolation_gated = iso_th != nullptr;
+    auto hidden = [&](int k) {  // as most_distal_joint decides: a joint counts above its threshold
       if (!iso_th) return false;
       for (std::size_t i = 0; i < 6; ++i)
-        if (T(k).tau_arm[i] >= (*iso_th)[i]) return false;
+        if (T(k).tau_arm[i] > (*iso_th)[i]) return false;
       return true;
     };
     for (int k = 0; k < n; ++k) {
@@ -181,7 +182,7 @@ EpisodeResult score_episode(int index, const std::string& kind, double period_s,
       if (ev.channel == 1) {
         o.visible_ms = -1;
         for (int k = ev.begin; k <= ev.end; ++k)
-          if (!hidden(k)) {
+          if (active_arm(k) && !hidden(k)) {
             o.visible_ms = static_cast<float>((k - ev.begin) * period_s * 1e3);
             break;
           }
@@ -266,6 +267,7 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
     add(sum.arm, c.arm);
     add(sum.hand, c.hand);
     sum.iso_n += c.iso_n, sum.iso_bounded += c.iso_bounded, sum.iso_exact += c.iso_exact;
+    m.isolation_gated = m.isolation_gated || c.isolation_gated;
     m.hidden_arm_cycles += c.hidden_arm_cycles;
     hidden_correct += c.hidden_arm_correct;
     sum.false_alarms += c.false_alarms, sum.false_alarms_no_stop += c.false_alarms_no_stop;
@@ -285,7 +287,10 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
         latencies.push_back(static_cast<double>(o.latency_ms));
         if (o.latency_ms > settings.slow_latency_ms) {
           ++m.slow_events;
-          if (o.visible_ms >= 0 && o.visible_ms <= ep.period_s * 1e3 + 1e-3) ++m.slow_events_visible_at_onset;
+          if (ep.events[i].channel == 1) {
+            ++m.slow_arm_events;
+            if (o.visible_ms >= 0 && o.visible_ms <= ep.period_s * 1e3 + 1e-3) ++m.slow_arm_events_visible_at_onset;
+          }
         }
       }
       if (ep.events[i].peak_N >= settings.strong_N) {

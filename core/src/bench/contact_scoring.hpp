@@ -15,15 +15,16 @@
 //    the cycle before the onset (an estimator already buzzing from noise has no latency to speak of).
 //    recall_10N: detected share of the events whose peak force is at least 10 N (both channels).
 //    recall_10N_observable (details.json, metrics.md): the same over the events the estimator's
-//    isolation thresholds let it see: hand events, and arm events whose true contact torque reaches
-//    estimation.isolation_threshold on some joint in some cycle (a push whose line of action passes near
-//    the joint axes loads the structure, not the motors; the thresholds are what keeps the model's error
-//    from being read as contact).
-//  - HIDDEN arm cycles: truly active arm cycles whose true contact torque is under the estimator's
+//    isolation thresholds let it see: hand events, and arm events whose true contact torque exceeds
+//    estimation.isolation_threshold on some joint in some truly active cycle (a push whose line of action
+//    passes near the joint axes loads the structure, not the motors; the thresholds are what keeps the
+//    model's error from being read as contact). Only for estimators whose arm channel is gated by
+//    isolation (arm_wrench_map contact_point, contact_link); for the others nothing is hidden.
+//  - HIDDEN arm cycles: truly active arm cycles whose true contact torque stays within the estimator's
 //    isolation threshold on every joint. channel_accuracy_visible is channel_accuracy without them.
-//  - SLOW events: detected with a latency above slow_latency_ms (the p95 target); of them, those
-//    whose true torque already reached the thresholds within one period of the onset were slow because
-//    of the estimator's response, not because the contact built up slowly.
+//  - SLOW events: detected with a latency above slow_latency_ms (the p95 target). Of the slow arm
+//    events, those whose true torque exceeded the thresholds within one period of the onset were slow
+//    because of the estimator's response, not because the contact built up slowly.
 //  - FALSE ALARM: the estimator's channel switches on in a contact-free cycle: no contact of any kind
 //    (geometric or force) in that cycle or the 0.2 s before it. false_alarms_per_min_stops counts them
 //    over all contact-free time; false_alarms_per_min leaves out the 0.5 s after each sudden stop (both
@@ -50,6 +51,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -99,8 +101,8 @@ struct TruthEvent {
 struct EventOutcome {
   bool detected = false;
   float latency_ms = -1;  // detected events with the channel off before the onset; else -1
-  // From the onset to the first cycle whose true torque reaches the estimator's isolation threshold on
-  // some joint, ms; -1 never (a hidden event). Hand events and runs without thresholds: 0.
+  // From the onset to the first truly active cycle whose true torque exceeds the estimator's isolation
+  // threshold on some joint, ms; -1 never (a hidden event). Hand events and ungated estimators: 0.
   float visible_ms = 0;
 };
 
@@ -120,6 +122,7 @@ struct EstimatorCounts {
     int64_t alarms = 0, alarms_true = 0;               // runs of estimated activity, those touching a contact
   } arm, hand;
   int64_t iso_n = 0, iso_bounded = 0, iso_exact = 0;
+  bool isolation_gated = false;  // scored against isolation thresholds (hidden cycles and events apply)
   int64_t hidden_arm_cycles = 0, hidden_arm_correct = 0;  // hidden cycles (see above), rightly classified
   int64_t false_alarms = 0, false_alarms_no_stop = 0;  // in contact-free cycles (without stop windows)
   int64_t free_cycles = 0, free_cycles_no_stop = 0;
@@ -157,11 +160,12 @@ struct ScoringSettings {
 // Per joint, N·m: an estimator's estimation.isolation_threshold.
 using IsolationThresholds = std::array<float, 6>;
 
-// Scores one episode: truth[k] and est[e][k] for cycles k = 0..n-1. thresholds[e]: estimator e's
-// isolation thresholds, for hidden cycles and events; none given: nothing is hidden.
+// Scores one episode: truth[k] and est[e][k] for cycles k = 0..n-1. thresholds[e]: the isolation
+// thresholds gating estimator e's arm channel, for hidden cycles and events; absent (or no entry):
+// the estimator is not gated by isolation and nothing is hidden from it.
 EpisodeResult score_episode(int index, const std::string& kind, double period_s, const std::vector<TruthCycle>& truth,
                             const std::vector<std::vector<EstimatorCycle>>& est, const ScoringSettings& settings,
-                            const std::vector<IsolationThresholds>& thresholds = {});
+                            const std::vector<std::optional<IsolationThresholds>>& thresholds = {});
 
 // The figures of one estimator over many episodes (NaN where undefined, e.g. no events).
 struct EstimatorMetrics {
@@ -178,10 +182,11 @@ struct EstimatorMetrics {
   int64_t cycles = 0, events = 0, events_10N = 0, false_alarms = 0, latency_samples = 0;
   double recall_10N_observable = 0;
   int64_t events_10N_observable = 0;
+  bool isolation_gated = false;
   double channel_accuracy_visible = 0;
   int64_t hidden_arm_cycles = 0, misclassified = 0, hidden_misclassified = 0;
   int64_t missed_10N = 0, missed_10N_hidden = 0;  // >= 10 N events not detected, and those hidden
-  int64_t slow_events = 0, slow_events_visible_at_onset = 0;
+  int64_t slow_events = 0, slow_arm_events = 0, slow_arm_events_visible_at_onset = 0;
   double free_minutes = 0, free_minutes_no_stop = 0;
 };
 

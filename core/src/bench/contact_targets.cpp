@@ -43,7 +43,7 @@ std::vector<TargetCheck> target_checks(const ContactBenchRun& run, const std::ve
   const auto it = std::find(run.estimators.begin(), run.estimators.end(), "momentum_observer");
   if (it == run.estimators.end() || metrics.size() != run.estimators.size()) return out;
   const EstimatorMetrics& m = metrics[static_cast<std::size_t>(it - run.estimators.begin())];
-  const std::string under = "true joint torque stays under the estimator's isolation thresholds on every joint";
+  const std::string under = "true joint torque stays within the estimator's isolation thresholds on every joint";
 
   TargetCheck acc = check("channel_accuracy", m.channel_accuracy, 0.99, true, ">= 99 %", pct(m.channel_accuracy));
   judge(acc, "%.2f points", 100.0);
@@ -73,8 +73,9 @@ std::vector<TargetCheck> target_checks(const ContactBenchRun& run, const std::ve
                           format("%.0f ms", m.latency_p95_ms));
   judge(lat, "%.0f ms", 1.0);
   lat.why = count(m.slow_events) + " of the " + count(m.latency_samples) + " timed events took longer than " +
-            format("%.0f", slow_ms) + " ms; in " + count(m.slow_events_visible_at_onset) +
-            " of them the true joint torque reached the isolation thresholds within one period (" +
+            format("%.0f", slow_ms) + " ms, " + count(m.slow_arm_events) + " of them on the arm; in " +
+            count(m.slow_arm_events_visible_at_onset) +
+            " of those the true joint torque exceeded the isolation thresholds within one period (" +
             format("%.0f", period_ms) +
             " ms) of the onset: the estimator's response (the observer's first-order lag, 1/K_O, and its sampling "
             "band) took the time, not the contact's build-up.";
@@ -92,8 +93,12 @@ std::vector<TargetCheck> target_checks(const ContactBenchRun& run, const std::ve
   // Wall time: the target is for 1,000 episodes of every estimator in one process.
   TargetCheck wall = check("wall_s", run.wall_s, 60.0, false, "<= 60 s for 1000 episodes, all estimators",
                    format("%.1f s", run.wall_s));
+  auto sorted = [](std::vector<std::string> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
   const bool comparable = run.n == 1000 && run.episodes.size() == 1000 && run.shards == "1/1" &&
-                          run.estimators == estimator_names();
+                          sorted(run.estimators) == sorted(estimator_names());
   if (comparable) judge(wall, "%.1f s", 1.0);
   wall.why = (comparable ? std::string("Measured on ") + run.machine + "."
                          : "Not comparable: this run has " + std::to_string(run.episodes.size()) + " episodes, " +

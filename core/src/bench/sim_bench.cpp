@@ -248,9 +248,9 @@ SimBenchResult backend_mode(const SimBenchOptions& o, const std::string& scene, 
 
 // The recording the runtime mode plays when no --config is given: a closed loop of the hand among the
 // obstacles, released at both ends, looped, so one trial keeps moving with contacts for as long as it
-// runs (assets/recordings/README.md). The default config's own recording ends in a protective stop
-// after ~6 s (it pushes the wrist into the foam wall): a rate measured over back-to-back 6 s trials is
-// mostly setup, not the steady state of a trial in the scene.
+// runs (assets/recordings/README.md). The default config's own recording ends after ~11 s with the ball
+// lifted (the trial's success ends it): a rate measured over back-to-back short trials is mostly setup,
+// not the steady state of a trial in the scene.
 constexpr const char* kRuntimeRecording = "recordings/sweep_loop.csv";
 
 SimBenchResult runtime_mode(const SimBenchOptions& o, const std::string& scene) {
