@@ -324,7 +324,7 @@ TEST(BenchScoring, TargetChecksSayByHowMuchAndWhy) {
   EXPECT_TRUE(has(t[0].why, "83.67 %")) << t[0].why;  // 41 / 49
   EXPECT_EQ(t[1].metric, "recall_10N");
   EXPECT_TRUE(has(t[1].why, "1 of the 1 missed")) << t[1].why;
-  EXPECT_TRUE(has(t[1].why, "over the 3 events that reach them, recall is 100.00 %")) << t[1].why;
+  EXPECT_TRUE(has(t[1].why, "over the 3 events that exceed them, recall is 100.00 %")) << t[1].why;
   EXPECT_EQ(t[2].metric, "false_alarms_per_min_stops");
   ASSERT_TRUE(t[2].met.has_value());
   EXPECT_TRUE(*t[2].met);  // no alarm at all

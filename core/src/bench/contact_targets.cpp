@@ -56,7 +56,7 @@ std::vector<TargetCheck> target_checks(const ContactBenchRun& run, const std::ve
   judge(recall, "%.2f points", 100.0);
   recall.why = count(m.missed_10N_hidden) + " of the " + count(m.missed_10N) +
                " missed events of >= 10 N are arm contacts whose " + under + " in every cycle; over the " +
-               count(m.events_10N_observable) + " events that reach them, recall is " + pct(m.recall_10N_observable) + ".";
+               count(m.events_10N_observable) + " events that exceed them, recall is " + pct(m.recall_10N_observable) + ".";
   out.push_back(recall);
 
   TargetCheck fa = check("false_alarms_per_min_stops", m.false_alarms_per_min_stops, 0.1, false, "<= 0.1",
