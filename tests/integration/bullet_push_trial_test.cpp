@@ -14,33 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "log_table.hpp"
 #include "run_command.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Log {
-  std::map<std::string, std::size_t> column;
-  std::vector<std::vector<double>> rows;
-  double at(std::size_t row, const std::string& name) const { return rows[row][column.at(name)]; }
-};
-
-Log read_log(const fs::path& path) {
-  Log log;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::stringstream header(line);
-  for (std::string name; std::getline(header, name, ',');) log.column.emplace(name, log.column.size());
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream fields(line);
-    for (std::string f; std::getline(fields, f, ',');) row.push_back(f.empty() ? std::nan("") : std::stod(f));
-    log.rows.push_back(std::move(row));
-  }
-  return log;
-}
+using haptel_test::read_log;
 
 class BulletPushTrial : public ::testing::TestWithParam<const char*> {
  protected:
@@ -71,7 +52,7 @@ TEST_P(BulletPushTrial, ThirtyNewtonsOnLinkThreeTurnOnTheUpperArmChannelOnly) {
       " --duration 4 --out " + (dir_ / "out").string() + " --set scene=" + (dir_ / "push.yaml").string() +
       " --set input.file=" + (dir_ / "still.csv").string() + " --set estimation.estimator=" + GetParam() + " 2>&1");
   ASSERT_EQ(r.code, 0) << r.out;
-  const Log log = read_log(dir_ / "out" / "log.csv");
+  const haptel_test::LogTable log = read_log(dir_ / "out" / "log.csv");
   ASSERT_EQ(log.rows.size(), 500u);
   int pushed = 0, upper_on = 0, forearm_on = 0, quiet_upper_on = 0;
   for (std::size_t k = 0; k < log.rows.size(); ++k) {

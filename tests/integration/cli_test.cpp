@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "log_table.hpp"
 #include "run_command.hpp"
 
 namespace fs = std::filesystem;
@@ -104,23 +105,13 @@ TEST(Cli, TheDefaultTrialGraspsTheHiddenBallAndLiftsIt) {
   EXPECT_GT(s["completion_time_s"].get<double>(), 8.0);   // after the reach, the closing and the lift
   EXPECT_LT(s["completion_time_s"].get<double>(), 13.0);  // the recording's length
   EXPECT_GT(s["true_max_f_w_norm"].get<double>(), 5.0) << "the hand touches the wall and holds the ball";
-  std::ifstream log(out / "log.csv");
-  std::string header;
-  std::getline(log, header);
-  std::vector<std::string> names;
-  std::stringstream hs(header);
-  for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
-  auto column = [&](const std::string& n) { return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin()); };
-  const std::size_t fa = column("fa_on"), ua = column("ua_on"), hand = column("gt_hand");
-  ASSERT_LT(std::max({fa, ua, hand}), names.size());
+  const haptel_test::LogTable log = haptel_test::read_log(out / "log.csv");
+  for (const char* c : {"fa_on", "ua_on", "gt_hand"}) ASSERT_TRUE(log.has(c)) << c;
   int forearm_on = 0, upper_on = 0, hand_contact = 0;
-  for (std::string line; std::getline(log, line);) {
-    std::vector<double> v;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) v.push_back(c.empty() ? 0.0 : std::stod(c));
-    forearm_on += v[fa] > 0;
-    upper_on += v[ua] > 0;
-    hand_contact += v[hand] > 0;
+  for (std::size_t k = 0; k < log.rows.size(); ++k) {
+    forearm_on += log.at(k, "fa_on") > 0;
+    upper_on += log.at(k, "ua_on") > 0;
+    hand_contact += log.at(k, "gt_hand") > 0;
   }
   EXPECT_GT(hand_contact, 100);
   EXPECT_GT(forearm_on, 50);
@@ -136,23 +127,14 @@ TEST(Cli, TheShippedReachRecordingDrivesTheRobotToTheBallArea) {
   const fs::path out = scratch("ball_area");
   const Result r = haptel("run --fast --set input.file=recordings/reach_clutch.csv --out " + out.string() + " --duration 15 -q");
   ASSERT_EQ(r.code, 0) << r.out;
-  std::ifstream log(out / "log.csv");
-  std::string header;
-  std::getline(log, header);
-  std::vector<std::string> names;
-  std::stringstream hs(header);
-  for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
-  auto column = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
-  const auto ix = column("E_x"), iy = column("E_y"), iz = column("E_z");
-  ASSERT_LT(static_cast<std::size_t>(iz), names.size());
+  const haptel_test::LogTable log = haptel_test::read_log(out / "log.csv");
+  for (const char* c : {"E_x", "E_y", "E_z"}) ASSERT_TRUE(log.has(c)) << c;
+  ASSERT_FALSE(log.rows.empty());
   double closest = 1e9, start = -1;
-  for (std::string line; std::getline(log, line);) {
-    std::vector<double> v;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) v.push_back(c.empty() ? 0.0 : std::stod(c));
-    const double d = std::hypot(v[ix] - 0.70, v[iy] + 0.17);
+  for (std::size_t k = 0; k < log.rows.size(); ++k) {
+    const double d = std::hypot(log.at(k, "E_x") - 0.70, log.at(k, "E_y") + 0.17);
     if (start < 0) start = d;
-    if (v[iz] < 0.35) closest = std::min(closest, d);
+    if (log.at(k, "E_z") < 0.35) closest = std::min(closest, d);
   }
   EXPECT_GT(start, 0.25);
   EXPECT_LT(closest, 0.05);
