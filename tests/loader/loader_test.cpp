@@ -48,7 +48,7 @@ TEST(Loader, AcceptsAWellFormedPlugin) {
 }
 
 TEST(Loader, RefusesAnotherAbiMajorNamingBothVersions) {
-  EXPECT_EQ(refusal(HAPTEL_FIXTURE_bad_abi_major), "built for ABI 2.0, this runtime speaks ABI 1.0");
+  EXPECT_EQ(refusal(HAPTEL_FIXTURE_bad_abi_major), "built for ABI 2.0, this runtime speaks ABI 1.1");
 }
 
 TEST(Loader, RefusesAStateStructOfAnotherSize) {
@@ -187,7 +187,7 @@ TEST(Registry, SearchOrderShadowingAndRefusals) {
   ASSERT_EQ(reg.shadowed().size(), 1u);
   EXPECT_EQ(reg.shadowed()[0].path, (b / "libgood_copy.so").string());
   ASSERT_EQ(reg.refused().size(), 1u);
-  EXPECT_EQ(reg.refused()[0].reason, "built for ABI 2.0, this runtime speaks ABI 1.0");
+  EXPECT_EQ(reg.refused()[0].reason, "built for ABI 2.0, this runtime speaks ABI 1.1");
   EXPECT_NO_THROW(reg.require("good_backend", HAPTEL_KIND_BACKEND));
   try {
     reg.require("good_backend", HAPTEL_KIND_INPUT);

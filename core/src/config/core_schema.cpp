@@ -20,6 +20,8 @@ constexpr SchemaEntry kCoreSchema[] = {
     {"clutch.key", HAPTEL_PARAM_STRING, "", " ", "the clutch key (paper: space)"},
     {"clutch.key_mode", HAPTEL_PARAM_STRING, "", "hold", "hold (engaged while the key auto-repeats) or toggle (each press flips it)"},
     {"clutch.release_s", HAPTEL_PARAM_NUMBER, "s", "0.6", "hold mode: released this long after the last key repeat"},
+    {"run.feedback_to_operator", HAPTEL_PARAM_BOOL, "", "true",
+     "deliver the armband frames to an input device that feels them (a synthetic operator): the study's W (true) or N (false)"},
     {"run.flush_period_s", HAPTEL_PARAM_NUMBER, "s", "0.5", "wall-clock period of log flushes (a crash loses at most this much)"},
 };
 }  // namespace

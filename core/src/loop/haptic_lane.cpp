@@ -1,6 +1,7 @@
 #include "loop/haptic_lane.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "plugin/instances.hpp"
 
@@ -19,6 +20,15 @@ void HapticLane::send(Site& site, int64_t t_ns, bool periodic) {
   const uint32_t n = std::min<uint32_t>(site.n_actuators, 4);
   for (uint32_t i = 0; i < n; ++i) intensity[i] = std::clamp(site.held[i], 0.0, 255.0) / 255.0;
   if (site.device->write(site.index, t_ns, intensity.data(), site.n_actuators) != HAPTEL_OK) ++site.write_errors;
+  if (listener_ != nullptr) {
+    haptel_haptic_frame frame{};
+    frame.struct_size = sizeof(frame);
+    frame.t_ns = t_ns;
+    std::snprintf(frame.site, sizeof(frame.site), "%s", site.name.c_str());
+    frame.n_actuators = site.n_actuators;
+    std::copy(intensity.begin(), intensity.end(), frame.intensity);
+    listener_(listener_ctx_, frame);
+  }
   site.last_sent = site.held;
   if (site.channel != Channel::None) last_sent_[static_cast<int>(site.channel)] = site.held;
   ++site.frames;

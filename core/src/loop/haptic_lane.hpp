@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "haptel/haptic_abi.h"
+#include "haptel/input_abi.h"
 #include "stages/pipeline.hpp"
 
 namespace haptel::plugin {
@@ -46,6 +47,13 @@ class HapticLane {
 
   HapticLane(std::vector<Site> sites, bool peak_hold);
 
+  // Called with every frame sent, after the device got it (the operator wearing the armbands feels it).
+  using FrameListener = void (*)(void* ctx, const haptel_haptic_frame& frame);
+  void set_listener(FrameListener listener, void* ctx) {
+    listener_ = listener;
+    listener_ctx_ = ctx;
+  }
+
   // Once per control cycle, after the haptic map. Allocation-free.
   void update(int64_t t_ns, const stages::HapticChannels& channels);
   // All sites to zero now (stop path; devices also zero themselves on stop()).
@@ -60,6 +68,8 @@ class HapticLane {
 
   std::vector<Site> sites_;
   bool peak_hold_;
+  FrameListener listener_ = nullptr;
+  void* listener_ctx_ = nullptr;
   std::array<std::array<double, 4>, 3> last_sent_{};
 };
 

@@ -16,6 +16,7 @@
 #include "log/csv_log.hpp"
 #include "loop/cycle_stats.hpp"
 #include "loop/haptic_lane.hpp"
+#include "loop/operator_view.hpp"
 #include "loop/terminal_clutch.hpp"
 #include "loop/truth_worker.hpp"
 #include "model/robot_model.hpp"
@@ -104,6 +105,21 @@ double norm_of(const log::LogRow& row, int offset, int n) {
   double sum = 0;
   for (int i = 0; i < n; ++i) sum += row[offset + i] * row[offset + i];
   return std::sqrt(sum);
+}
+
+// The links a camera on the wrist shows: the wrist sensor and everything beyond it.
+std::vector<std::string> hand_links(const model::RobotModel& model) {
+  std::vector<std::string> out;
+  bool beyond = false;
+  for (const auto& link : model.links()) {
+    beyond = beyond || link.link == model.spec().sensor_link;
+    if (beyond) out.push_back(link.link);
+  }
+  return out;
+}
+
+extern "C" void feel_frame(void* input, const haptel_haptic_frame& frame) {
+  static_cast<plugin::InputInstance*>(input)->feel(frame);
 }
 
 log::PluginUse plugin_use(const char* role, const plugin::PluginInfo& info, const plugin::ParamSet& params) {
@@ -284,6 +300,11 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   }
 
   HapticLane lane(std::move(lane_sites), values.string("haptic_map.hold") != "latest");
+  // The operator wears the armbands: in a trial without feedback the frames still reach the displays
+  // (and their logs) but not the operator.
+  if (values.boolean("run.feedback_to_operator") && input->feels()) lane.set_listener(feel_frame, input.get());
+  std::unique_ptr<OperatorViewBuilder> operator_view;
+  if (input->sees()) operator_view = std::make_unique<OperatorViewBuilder>(hand_links(*model));
   const double period_s = static_cast<double>(info.period_ns) * 1e-9;
   const uint64_t planned_cycles = static_cast<uint64_t>(std::llround(duration_s / period_s));
   const uint64_t max_cycles = std::min<uint64_t>(planned_cycles, options.max_cycles.value_or(planned_cycles));
@@ -426,7 +447,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     result = {};
     pipeline->cycle(state, hand, period_s, result, row);
     // ---- ground truth (issue 5): the backend's true contacts of this state, taken before the command ----
-    const uint32_t n_true = truth_worker && backend->has_true_contacts()
+    const uint32_t n_true = (truth_worker || operator_view) && backend->has_true_contacts()
                                 ? backend->true_contacts(true_contacts.data(), static_cast<uint32_t>(true_contacts.size()))
                                 : 0;
     result.command.struct_size = sizeof(result.command);
@@ -441,6 +462,9 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
 
     lane.update(t_ns, result.haptics);
     const haptel_status ws = backend->write_command(result.command);
+    if (operator_view)
+      input->see(operator_view->build(t_ns, state, row, task_known ? &task : nullptr,
+                                      std::span<const haptel_true_contact>(true_contacts.data(), n_true)));
 
     row[log::col::t] = t_s;
     row.put(log::col::fa_m, lane.last_sent(Channel::Forearm), 4);

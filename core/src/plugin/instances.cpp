@@ -107,6 +107,14 @@ void InputInstance::start() { check(vt_->start(inst_), info_, "start", last_erro
 
 std::string InputInstance::last_error() const { return error_text(vt_->last_error, inst_); }
 
+bool InputInstance::feels() const {
+  return vt_->struct_size >= offsetof(haptel_input_vtable, feel) + sizeof(void*) && vt_->feel != nullptr;
+}
+
+bool InputInstance::sees() const {
+  return vt_->struct_size >= offsetof(haptel_input_vtable, see) + sizeof(void*) && vt_->see != nullptr;
+}
+
 HapticInstance::HapticInstance(const PluginInfo& info, const haptel_host* host, const ParamSet& params)
     : info_(info), vt_(static_cast<const haptel_haptic_vtable*>(info.descriptor->vtable)) {
   inst_ = create_instance(info, vt_, host, params);

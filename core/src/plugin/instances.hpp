@@ -74,6 +74,15 @@ class InputInstance {
   void start();  // throws PluginError
   void stop() noexcept { vt_->stop(inst_); }
   haptel_status sample(int64_t t_ns, haptel_hand_sample& out) { return vt_->sample(inst_, t_ns, &out); }
+  // ABI 1.1: whether the device feels armband frames / sees the operator's screen; no-ops when it does not.
+  bool feels() const;
+  bool sees() const;
+  void feel(const haptel_haptic_frame& frame) {
+    if (feels()) vt_->feel(inst_, &frame);
+  }
+  void see(const haptel_operator_view& view) {
+    if (sees()) vt_->see(inst_, &view);
+  }
   std::string last_error() const;
   const PluginInfo& info() const { return info_; }
 

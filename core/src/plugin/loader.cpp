@@ -91,7 +91,7 @@ std::string check_kind(const haptel_descriptor& d) {
     case HAPTEL_KIND_INPUT: {
       if (d.sizeof_hand_sample != sizeof(haptel_hand_sample)) return mismatch("haptel_hand_sample", d.sizeof_hand_sample, sizeof(haptel_hand_sample));
       const auto* vt = static_cast<const haptel_input_vtable*>(d.vtable);
-      if (vt->struct_size < sizeof(haptel_input_vtable)) return "input vtable too small (" + std::to_string(vt->struct_size) + " bytes)";
+      if (vt->struct_size < offsetof(haptel_input_vtable, feel)) return "input vtable too small (" + std::to_string(vt->struct_size) + " bytes)";
       if (!vt->create || !vt->destroy || !vt->start || !vt->stop || !vt->sample || !vt->last_error)
         return "a required function is NULL in the input vtable";
       return "";

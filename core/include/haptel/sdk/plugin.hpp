@@ -34,7 +34,7 @@
 #include "haptel/haptic_abi.h"
 #include "haptel/input_abi.h"
 
-#define HAPTEL_SDK_VERSION "1.0.0"
+#define HAPTEL_SDK_VERSION "1.1.0"
 
 namespace haptel::sdk {
 
@@ -185,6 +185,9 @@ class InputDevice : public PluginBase {
   virtual haptel_status start() = 0;
   virtual void stop() noexcept = 0;
   virtual haptel_status sample(int64_t t_ns, haptel_hand_sample& out) = 0;
+  // An operator model overrides these (input_abi.h, ABI 1.1); a tracker or a recording ignores them.
+  virtual void feel(const haptel_haptic_frame& /*frame*/) {}
+  virtual void see(const haptel_operator_view& /*view*/) {}
 };
 
 // A haptic display with one or more sites. See haptic_abi.h.
@@ -304,6 +307,18 @@ const haptel_input_vtable* input_vtable() noexcept {
         return guarded(as<T>(i), [&] { return as<T>(i)->sample(t, *out); });
       },
       &last_error<T>,
+      [](void* i, const haptel_haptic_frame* f) noexcept {
+        guarded(as<T>(i), [&] {
+          as<T>(i)->feel(*f);
+          return HAPTEL_OK;
+        });
+      },
+      [](void* i, const haptel_operator_view* v) noexcept {
+        guarded(as<T>(i), [&] {
+          as<T>(i)->see(*v);
+          return HAPTEL_OK;
+        });
+      },
   };
   return &table;
 }
