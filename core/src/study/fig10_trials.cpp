@@ -1,0 +1,129 @@
+#include "study/fig10_trials.hpp"
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "loop/runtime.hpp"
+#include "study/study_spec.hpp"
+
+namespace haptel::study {
+
+namespace fs = std::filesystem;
+
+int representative_trial(const std::vector<TrialRecord>& trials, const std::string& environment) {
+  std::vector<int> best, fallback;
+  for (int i = 0; i < static_cast<int>(trials.size()); ++i) {
+    const auto& r = trials[static_cast<std::size_t>(i)];
+    if (r.environment != environment || r.feedback != "W") continue;
+    fallback.push_back(i);
+    if (r.success && r.gt_hand_contacts > 0) best.push_back(i);
+  }
+  std::vector<int>& pool = best.empty() ? fallback : best;
+  if (pool.empty()) return -1;
+  std::sort(pool.begin(), pool.end(), [&](int a, int b) {
+    const auto& x = trials[static_cast<std::size_t>(a)];
+    const auto& y = trials[static_cast<std::size_t>(b)];
+    return x.completion_time_s != y.completion_time_s ? x.completion_time_s < y.completion_time_s : a < b;
+  });
+  return pool[pool.size() / 2];
+}
+
+Fig10Trial fig10_trial_from_log(const std::string& log_path, const std::string& title) {
+  Fig10Trial out;
+  out.title = title;
+  std::ifstream in(log_path);
+  std::string line;
+  if (!std::getline(in, line)) throw StudyError(log_path + ": empty or missing");
+  std::map<std::string, std::size_t> col;
+  {
+    std::stringstream ss(line);
+    std::string name;
+    for (std::size_t i = 0; std::getline(ss, name, ','); ++i) col[name] = i;
+  }
+  for (const char* need : {"E_x", "E_y", "E_z", "fa_on", "ua_on"})
+    if (!col.count(need)) throw StudyError(log_path + ": no column " + need);
+  std::size_t row = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (cells.size() <= std::max({col["E_x"], col["E_z"], col["ua_on"], col["fa_on"]})) break;  // torn last row
+    if (cells[col["E_x"]].empty()) continue;
+    const std::array<double, 3> p{std::stod(cells[col["E_x"]]), std::stod(cells[col["E_y"]]), std::stod(cells[col["E_z"]])};
+    if (row++ % 4 == 0) out.path_B.push_back(p);
+    // One mark per 10 rows a channel is on: where the robot was while that armband vibrated.
+    if (row % 10 == 0) {
+      if (cells[col["fa_on"]] == "1") out.contacts.push_back({p, 1});
+      if (cells[col["ua_on"]] == "1") out.contacts.push_back({p, 2});
+    }
+  }
+  return out;
+}
+
+std::vector<FigObstacle> obstacles_of_scene(const std::string& scene_path) {
+  std::vector<FigObstacle> out;
+  const YAML::Node root = YAML::LoadFile(scene_path);
+  const std::string target = root["target"].as<std::string>("");
+  for (const auto& o : root["objects"]) {
+    FigObstacle f;
+    f.name = o["name"].as<std::string>();
+    if (f.name == target) continue;
+    f.shape = o["shape"].as<std::string>();
+    const auto size = o["size"].as<std::vector<double>>();
+    for (std::size_t i = 0; i < 3 && i < size.size(); ++i) f.size[i] = size[i];
+    const auto xyz = o["pose"]["xyz"].as<std::vector<double>>();
+    for (std::size_t i = 0; i < 3 && i < xyz.size(); ++i) f.xyz[i] = xyz[i];
+    if (o["pose"]["rpy"]) f.yaw = o["pose"]["rpy"].as<std::vector<double>>().at(2);
+    f.soft = o["material"].as<std::string>("") == "soft";
+    out.push_back(f);
+  }
+  return out;
+}
+
+namespace {
+// The trial's scene, as its summary.json records the effective config.
+std::string scene_of_trial(const fs::path& trial_dir) {
+  std::ifstream in(trial_dir / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  std::string scene;
+  for (const auto& kv : j["config"]["values"].items())
+    if (kv.key() == "scene") scene = kv.value().get<std::string>();
+  if (scene.empty() || fs::path(scene).is_absolute()) return scene;
+  const fs::path config_dir = fs::path(j.value("config_file", std::string())).parent_path();
+  return fs::exists(config_dir / scene) ? (config_dir / scene).string() : (fs::path(loop::asset_dir()) / scene).string();
+}
+}  // namespace
+
+void write_fig10_of_study(const std::string& dir, const std::vector<TrialRecord>& trials) {
+  Fig10Trial trial[2];
+  std::vector<FigObstacle> obstacles[2];
+  const char* envs[2] = {"soft", "hard"};
+  for (int k = 0; k < 2; ++k) {
+    const int i = representative_trial(trials, envs[k]);
+    if (i < 0) {
+      trial[k].title = std::string(envs[k]) + ": no trial with feedback";
+      continue;
+    }
+    const auto& r = trials[static_cast<std::size_t>(i)];
+    const fs::path trial_dir = fs::path(dir) / r.dir;
+    trial[k] = fig10_trial_from_log((trial_dir / "log.csv").string(),
+                                    std::string(envs[k]) + ", target " + r.target + ", subject " +
+                                        std::to_string(r.subject) + " (" + r.outcome + ")");
+    try {
+      const std::string scene = scene_of_trial(trial_dir);
+      if (!scene.empty()) obstacles[k] = obstacles_of_scene(scene);
+    } catch (const std::exception&) {
+      // The path and contacts still tell the story without the outlines.
+    }
+  }
+  write_fig10(trial[0], trial[1], obstacles[0], obstacles[1], dir);
+}
+
+}  // namespace haptel::study
