@@ -18,6 +18,11 @@ haptics:
 scene: scenes/soft_target_a.yaml
 estimation:
   estimator: momentum_observer
+safety:
+  # The paper's failure rule is the UR's own protective stop (Sec. IV-D): haptel's earlier stop at 80 %
+  # of those limits would count trials as failed that the paper's robot let go on.
+  soft_ee_force_limit: 150
+  soft_joint_torque_limit: [42, 42, 42, 10, 10, 10]
 robot:
   urdf: urdf/ur5.urdf
 run:

@@ -16,8 +16,10 @@ environments:
   soft: {A: scenes/soft_target_a.yaml, B: scenes/soft_target_b.yaml}
   hard: {A: scenes/hard_target_a.yaml, B: scenes/hard_target_b.yaml}
 # What the participants knew of each target before the trial (the rendering shows the ball's approximate
-# location; the table's layout was in front of them): a route that first goes down in front of the wall
-# that hides the ball. Points are where the hand's grasp centre goes, in the robot base frame B, m.
+# location; the table's layout was in front of them): for A, down beside the wall that hides the ball,
+# then along it to the ball (the hand pushes the wall aside, as the paper's participants did); for B,
+# whose wall lies across the way, over the wall and down behind it. Points are where the hand's grasp
+# centre goes, in the robot base frame B, m.
 targets:
   A: {input.route_B: "0.60,0.14,0.20"}
-  B: {input.route_B: "0.50,0.08,0.20"}
+  B: {input.route_B: "0.50,0.05,0.20"}

@@ -9,9 +9,14 @@ bool LeapVolume::contains(const Eigen::Vector3d& p_L, double margin) const {
   return ((p_L - centre_L).cwiseAbs().array() <= half_size_m - margin).all();
 }
 
-Eigen::Vector3d LeapVolume::clamp(const Eigen::Vector3d& p_L) const {
-  const Eigen::Vector3d lo = centre_L.array() - half_size_m, hi = centre_L.array() + half_size_m;
-  return p_L.cwiseMax(lo).cwiseMin(hi);
+double LeapVolume::reach(const Eigen::Vector3d& from_L, const Eigen::Vector3d& step_L) const {
+  double share = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(step_L[k]) < 1e-12) continue;
+    const double wall = centre_L[k] + (step_L[k] > 0 ? half_size_m : -half_size_m);
+    share = std::min(share, std::max(0.0, (wall - from_L[k]) / step_L[k]));
+  }
+  return share;
 }
 
 HandMotion::HandMotion(const Eigen::Vector3d& start_L, const Eigen::Matrix3d& R_L_H, double g_open, double tremor_m,

@@ -12,7 +12,8 @@ struct LeapVolume {
   Eigen::Vector3d centre_L = Eigen::Vector3d(0.0, 0.0, 0.30);
   double half_size_m = 0.15;
   bool contains(const Eigen::Vector3d& p_L, double margin = 0.0) const;
-  Eigen::Vector3d clamp(const Eigen::Vector3d& p_L) const;
+  // How far along `step_L` from `from_L` (inside) the hand can go before the wall, as a share in [0, 1].
+  double reach(const Eigen::Vector3d& from_L, const Eigen::Vector3d& step_L) const;
 };
 
 class HandMotion {

@@ -144,23 +144,24 @@ void Mind::plan_reach(double t, const SeenState& seen) {
     return;
   }
   const double step = std::min(r.norm(), params_.max_step_m);
-  move_robot(t, r.normalized() * step, speed_factor(), Mode::Moving);
+  // Towards the ball people slow down (the target is small, Fitts' law), and more so the more cautious.
+  const double approach = final_approach() ? 1.0 - 0.5 * subject_.caution : 1.0;
+  move_robot(t, r.normalized() * step, speed_factor() * approach, Mode::Moving);
 }
 
 bool Mind::move_robot(double t, const Eigen::Vector3d& delta_B, double speed_factor, Mode mode) {
   const Eigen::Vector3d now_L = hand_.planned_L(t);
-  Eigen::Vector3d end_L = now_L + R_L_H0_ * R_B_E0_.transpose() * delta_B;
-  if (!volume_.contains(end_L)) {
-    const Eigen::Vector3d inside = volume_.clamp(end_L);
-    if ((inside - now_L).norm() < 0.01) {  // at the volume's wall: re-clutch
-      hand_.set_clutch(false);
-      mode_ = Mode::Releasing;
-      busy_until_ = t + 0.2;
-      log_.add(t, "reclutch", "hand at the edge of the tracker's volume " + vec(now_L));
-      return false;
-    }
-    end_L = inside;
+  const Eigen::Vector3d step_L = R_L_H0_ * R_B_E0_.transpose() * delta_B;
+  // The stroke keeps its direction and ends at the volume's wall; with no room left, re-clutch.
+  const double share = volume_.reach(now_L, step_L);
+  if (share * step_L.norm() < 0.01) {
+    hand_.set_clutch(false);
+    mode_ = Mode::Releasing;
+    busy_until_ = t + 0.2;
+    log_.add(t, "reclutch", "hand at the edge of the tracker's volume " + vec(now_L));
+    return false;
   }
+  const Eigen::Vector3d end_L = now_L + share * step_L;
   const double distance = (end_L - now_L).norm();
   const double duration = std::max(0.25, 1.875 * distance / (subject_.peak_speed_m_s * speed_factor));
   hand_.move(t, end_L, duration);
@@ -177,7 +178,7 @@ void Mind::evaluate_movement(double t, const SeenState& seen) {
   const double progress = (palm_B(seen) - start_palm_B_).dot(intended_B_) / (intended * intended);
   if (progress >= params_.stall_progress) return;
   // Stuck in the final approach is the ball or the table under the palm: close.
-  if (final_approach() && goal_index_ > plan_.route_B.size() && (grasp_point() - palm_B(seen)).norm() < 0.03) {
+  if (final_approach() && (grasp_point() - palm_B(seen)).norm() < params_.grasp_feel_m) {
     start_close(t, "the hand stopped at the ball (seen)");
     return;
   }
@@ -232,6 +233,8 @@ void Mind::back_off(double t, const SeenState& seen, const Eigen::Vector3d& away
   Eigen::Vector3d delta = away_B * distance + kUp_B * params_.raise_m;
   log_.add(t, "back_off", why + "; backing off " + vec(delta));
   reroute(params_.reroute_raise_m);
+  // Blocked on the way to the ball: over the obstacle, to above the ball, then down.
+  if (final_approach()) goal_index_ = plan_.route_B.size();
   move_robot(t, delta, 1.0, Mode::BackingOff);
   (void)seen;
 }

@@ -20,9 +20,9 @@ struct Population {
   Trait visual_delay_s{0.15, 0.025, 0.10, 0.20};
   // Simple visual reaction time: 200-250 ms.
   Trait visual_reaction_s{0.22, 0.025, 0.18, 0.30};
-  // Peak hand speed of one sub-movement while teleoperating (ours: slow, careful reaching; movement
-  // speeds vary 15-30 % SD/mean between adults).
-  Trait peak_speed_m_s{0.12, 0.025, 0.06, 0.20};
+  // Peak hand speed of one sub-movement while teleoperating among obstacles (ours: slow, careful
+  // reaching, the paper's trials took 105 +- 60 s; movement speeds vary 15-30 % SD/mean between adults).
+  Trait peak_speed_m_s{0.07, 0.015, 0.04, 0.12};
   // How strongly the person answers a contact: backs off further, slows more (ours, 0..1).
   Trait caution{0.5, 0.15, 0.1, 0.9};
   // Physiological tremor amplitude at 8-12 Hz, sub-millimetre.

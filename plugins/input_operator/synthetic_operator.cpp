@@ -28,7 +28,8 @@ constexpr haptel_param_spec kParams[] = {
     {"target_guess_B", HAPTEL_PARAM_STRING, "m", "",
      "where the participant believes the ball is, x,y,z in B; empty: the rendering's (paper Fig. 8b), with the subject's prior error"},
     {"grasp_offset_B", HAPTEL_PARAM_NUMBER_LIST, "m", "0,0,0", "where the grasp centre goes relative to the believed ball (ours)"},
-    {"approach_height_m", HAPTEL_PARAM_NUMBER, "m", "0.06", "pre-grasp point above the grasp point (ours)"},
+    {"approach_height_m", HAPTEL_PARAM_NUMBER, "m", "0",
+     "pre-grasp point above the grasp point; 0: the last leg of the route goes straight to the ball, pushing what is in the way (ours)"},
     {"lift_m", HAPTEL_PARAM_NUMBER, "m", "0.15", "how far the ball is lifted (paper: lifted from the table; success needs 5 cm)"},
     {"g_open_rad", HAPTEL_PARAM_NUMBER, "rad", "0.1", "grasp angle of the open hand, Eq. 1"},
     {"g_closed_rad", HAPTEL_PARAM_NUMBER, "rad", "2.513", "grasp angle of the closed hand, Eq. 1 (0.8 pi)"},
@@ -46,6 +47,9 @@ constexpr haptel_param_spec kParams[] = {
     {"camera_fov_deg", HAPTEL_PARAM_NUMBER, "deg", "70", "the camera's field of view (backends/bullet wrist camera: 70)"},
     {"camera_E", HAPTEL_PARAM_NUMBER_LIST, "m", "-0.06,0,-0.06",
      "the camera's position in E; it looks along +z_E, the hand in front (paper Fig. 8a: behind the hand)"},
+    {"camera_pitch_deg", HAPTEL_PARAM_NUMBER, "deg", "35",
+     "the camera looks this far down from the tool axis, towards the palm side (backends/bullet wrist camera: 36)"},
+    {"grasp_feel_m", HAPTEL_PARAM_NUMBER, "m", "0.03", "a forearm contact felt this near the believed ball is the ball: close (ours)"},
     {"max_step_m", HAPTEL_PARAM_NUMBER, "m", "0.08", "longest sub-movement of the robot hand (ours)"},
     {"jump_level", HAPTEL_PARAM_NUMBER, "", "0.45", "forearm intensity felt as sudden at its onset: a hard obstacle (ours)"},
     {"jump_rise", HAPTEL_PARAM_NUMBER, "", "0.25", "forearm rise between two frames felt as sudden (ours)"},
@@ -125,6 +129,7 @@ class SyntheticOperator final : public haptel::sdk::InputDevice {
     mind.jump_level = p.number("jump_level");
     mind.jump_rise = p.number("jump_rise");
     mind.visual_confirm_s = p.number("visual_confirm_s");
+    mind.grasp_feel_m = p.number("grasp_feel_m");
     if (!(mind.max_step_m > 0.005)) throw ConfigError("max_step_m: expected more than 5 mm");
     volume_.centre_L = vec3(p, "leap_centre_L");
     volume_.half_size_m = p.number("leap_half_size_m");
@@ -132,6 +137,7 @@ class SyntheticOperator final : public haptel::sdk::InputDevice {
     if (!volume_.contains(start_L)) throw ConfigError("start_L: outside the tracker's volume (leap_centre_L +- leap_half_size_m)");
     op::CameraModel camera;
     camera.T_E_C.translation() = vec3(p, "camera_E");
+    camera.T_E_C.linear() = Eigen::AngleAxisd(p.number("camera_pitch_deg") * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
     camera.fov_deg = p.number("camera_fov_deg");
     camera.rate_hz = p.number("camera_rate_hz");
     camera.palm_E = vec3(p, "grasp_centre_E");
