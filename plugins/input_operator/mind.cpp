@@ -167,6 +167,8 @@ bool Mind::move_robot(double t, const Eigen::Vector3d& delta_B, double speed_fac
   hand_.move(t, end_L, duration);
   intended_B_ = R_B_E0_ * R_L_H0_.transpose() * (end_L - now_L);
   start_palm_B_ = palm_B(vision_.at(t));
+  move_start_L_ = now_L;
+  blocked_seen_ = false;
   mode_ = mode;
   return true;
 }
@@ -186,7 +188,32 @@ void Mind::evaluate_movement(double t, const SeenState& seen) {
   back_off(t, seen, -intended_B_.normalized(), "stuck (seen): moved " + num(progress * 100.0) + " % of the movement");
 }
 
+// Where the robot hand should be in the picture, given what the person's own hand did by the time the
+// picture shows, against where it is: a robot hand that falls behind is blocked.
+void Mind::watch_motion(double t, const SeenState& seen) {
+  const bool watching = mode_ == Mode::Moving || mode_ == Mode::Watching;
+  if (!watching || phase_ != Phase::Reach || intended_B_.norm() < 1e-6) return;
+  const Eigen::Vector3d commanded_B =
+      R_B_E0_ * R_L_H0_.transpose() * (hand_.planned_L(seen.shown_t_s) - move_start_L_);
+  const double lag = (commanded_B - (palm_B(seen) - start_palm_B_)).dot(intended_B_.normalized());
+  // A person who has just felt a strong buzz looks for it: half the lag is enough to tell.
+  if (lag > params_.blocked_lag_m * (strong_felt_ ? 0.5 : 1.0)) {
+    if (!blocked_seen_) {
+      blocked_seen_ = true;
+      blocked_since_ = t;
+      if (strong_felt_) react_hard(t, seen);  // felt it already: now it is clear the thing does not give
+    } else if (t >= blocked_since_ + subject_.visual_reaction_s) {
+      ++stalls_;
+      back_off(t, seen, -intended_B_.normalized(), "blocked (seen): the robot hand is " + num(lag * 100.0) +
+                                                       " cm behind the movement");
+    }
+  } else {
+    blocked_seen_ = false;
+  }
+}
+
 void Mind::on_picture(double t, const SeenState& seen) {
+  watch_motion(t, seen);
   if (seen.target_in_view && (phase_ == Phase::Reach || phase_ == Phase::Confirm))
     target_belief_ += 0.3 * (seen.target_B - target_belief_);
   const bool seen_contact = seen.hand_contacts_in_view > 0;
@@ -207,24 +234,25 @@ void Mind::on_touch(double t, const TouchPercept& p, const SeenState& seen) {
   }
   if (!p.felt) {
     if (forearm_felt_) log_.add(t, "feel_clear", "forearm quiet");
-    forearm_felt_ = false;
-    last_forearm_ = 0;
+    forearm_felt_ = strong_felt_ = false;
     return;
   }
-  const double rise = p.intensity - last_forearm_;
   const bool onset = !forearm_felt_;
   forearm_felt_ = true;
-  last_forearm_ = p.intensity;
+  felt_push_E_ = p.push_E;
   if (!reaching || !seen.valid) return;
   if (final_approach() && (grasp_point() - palm_B(seen)).norm() < params_.grasp_feel_m) {
     start_close(t, "felt the ball on the palm (forearm " + num(p.intensity) + ")");
     return;
   }
-  if (onset ? p.intensity >= params_.jump_level : rise >= params_.jump_rise) {
-    react_hard(t, p, seen);
-  } else if (onset) {
-    log_.add(t, "feel_soft", "forearm " + num(p.intensity) + ", growing slowly: pushing on, slower");
+  const bool strong = p.intensity >= params_.strong_level;
+  if (strong && !strong_felt_ && blocked_seen_) {
+    strong_felt_ = true;
+    react_hard(t, seen);
+    return;
   }
+  strong_felt_ = strong_felt_ || strong;
+  if (onset) log_.add(t, "feel_soft", "forearm " + num(p.intensity) + ", the robot hand still moves: pushing on, slower");
 }
 
 void Mind::back_off(double t, const SeenState& seen, const Eigen::Vector3d& away_B, const std::string& why) {
@@ -248,12 +276,12 @@ void Mind::react_arm(double t, const TouchPercept& p, const SeenState& seen) {
   back_off(t, seen, away, "upper arm " + num(p.intensity) + ": the arm hit something");
 }
 
-void Mind::react_hard(double t, const TouchPercept& p, const SeenState& seen) {
-  const Eigen::Vector3d away = seen.T_B_E.linear() * Eigen::Vector3d(p.push_E.x(), p.push_E.y(), 0.0);
+void Mind::react_hard(double t, const SeenState& seen) {
+  const Eigen::Vector3d away = seen.T_B_E.linear() * Eigen::Vector3d(felt_push_E_.x(), felt_push_E_.y(), 0.0);
   back_off(t, seen, away.norm() > 1e-6 ? away.normalized() : Eigen::Vector3d(-intended_B_.normalized()),
-           "forearm " + num(p.intensity) + ", sudden: a hard obstacle");
+           "forearm strong and the robot hand stopped: a hard obstacle");
   // Turn the hand away from the obstacle about the vertical (Fig. 10b), within +-2 turns.
-  const double sign = p.push_E.y() >= 0 ? 1.0 : -1.0;
+  const double sign = felt_push_E_.y() >= 0 ? 1.0 : -1.0;
   if (std::abs(turned_rad_ + sign * params_.turn_rad) <= 2.0 * params_.turn_rad + 1e-9) {
     turned_rad_ += sign * params_.turn_rad;
     const Eigen::Vector3d axis_H0 = R_B_E0_.transpose() * kUp_B;  // a turn in H0 is the same turn in E0

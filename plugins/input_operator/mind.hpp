@@ -9,10 +9,14 @@
 // Reactions, each one reaction time after the frame or picture that caused it:
 //  - upper-arm vibration: stop, back off along the felt direction and raise the arm; the rest of the
 //    route is raised (re-route);
-//  - forearm vibration that jumps (a hard obstacle): stop, back off, turn the hand away (Fig. 10b);
-//  - forearm vibration that grows slowly (a soft obstacle): keep pushing, slower (Fig. 10a);
+//  - a strong forearm vibration while the robot hand is seen stopped (a hard obstacle: it does not
+//    give): stop, back off, turn the hand away (Fig. 10b);
+//  - a forearm vibration while the robot hand still moves (a soft obstacle gives): keep pushing,
+//    slower (Fig. 10a) — the paper's participants told stiffness from the vibration together with the
+//    robot's motion;
 //  - forearm vibration near the ball: the palm touches it, close now (faster than by sight);
-//  - the robot hand seen not following the last movement (stuck): back off and raise;
+//  - the robot hand seen falling behind the hand's movement (blocked), one visual reaction time after
+//    the picture that shows it, or not having followed a finished movement: back off and raise;
 //  - a contact on the robot hand seen by the camera: slower.
 // Without the armbands' frames only the picture-based reactions remain.
 #pragma once
@@ -45,8 +49,8 @@ struct MindParams {
   double waypoint_tolerance_m = 0.025;
   double grasp_tolerance_m = 0.012;
   double stall_progress = 0.35;      // seen progress below this share of a movement: stuck
-  double jump_level = 0.45;          // forearm intensity felt as a sudden (hard) contact at its onset
-  double jump_rise = 0.25;           // ... or a rise between two frames of this much
+  double strong_level = 0.45;        // forearm intensity felt as a strong contact
+  double blocked_lag_m = 0.02;       // the robot hand this far behind the hand's movement is blocked
   double grasp_feel_m = 0.03;        // a forearm contact this near the grasp point is the ball
   double visual_confirm_s = 0.6;     // dwell before closing on sight alone
   double backoff_m = 0.03;           // plus caution x the same
@@ -71,8 +75,9 @@ class Mind {
   void decide(double t, const SeenState& seen);
   void plan_reach(double t, const SeenState& seen);
   void evaluate_movement(double t, const SeenState& seen);
+  void watch_motion(double t, const SeenState& seen);
   void react_arm(double t, const TouchPercept& p, const SeenState& seen);
-  void react_hard(double t, const TouchPercept& p, const SeenState& seen);
+  void react_hard(double t, const SeenState& seen);
   void back_off(double t, const SeenState& seen, const Eigen::Vector3d& away_B, const std::string& why);
   void reroute(double raise_m);
   void start_close(double t, const std::string& why);
@@ -106,9 +111,13 @@ class Mind {
   // The clutch's anchors, as the person knows them: a hand step in H0 is the robot's step in E0.
   Eigen::Matrix3d R_L_H0_ = Eigen::Matrix3d::Identity(), R_B_E0_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d intended_B_ = Eigen::Vector3d::Zero(), start_palm_B_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d move_start_L_ = Eigen::Vector3d::Zero();
+  bool blocked_seen_ = false, strong_felt_ = false;
+  double blocked_since_ = 0;
+  Eigen::Vector2d felt_push_E_ = Eigen::Vector2d::Zero();
   double raised_m_ = 0, turned_rad_ = 0;
   bool arm_felt_ = false, forearm_felt_ = false, contact_seen_ = false;
-  double last_upper_ = 0, last_forearm_ = 0;
+  double last_upper_ = 0;
   int grasp_attempts_ = 0, stalls_ = 0;
 };
 

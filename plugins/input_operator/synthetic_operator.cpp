@@ -51,8 +51,9 @@ constexpr haptel_param_spec kParams[] = {
      "the camera looks this far down from the tool axis, towards the palm side (backends/bullet wrist camera: 36)"},
     {"grasp_feel_m", HAPTEL_PARAM_NUMBER, "m", "0.03", "a forearm contact felt this near the believed ball is the ball: close (ours)"},
     {"max_step_m", HAPTEL_PARAM_NUMBER, "m", "0.08", "longest sub-movement of the robot hand (ours)"},
-    {"jump_level", HAPTEL_PARAM_NUMBER, "", "0.45", "forearm intensity felt as sudden at its onset: a hard obstacle (ours)"},
-    {"jump_rise", HAPTEL_PARAM_NUMBER, "", "0.25", "forearm rise between two frames felt as sudden (ours)"},
+    {"strong_level", HAPTEL_PARAM_NUMBER, "", "0.45",
+     "forearm intensity felt as strong: with the robot hand seen stopped, a hard obstacle (ours)"},
+    {"blocked_lag_m", HAPTEL_PARAM_NUMBER, "m", "0.02", "the robot hand seen this far behind the hand's movement is blocked (ours)"},
     {"visual_confirm_s", HAPTEL_PARAM_NUMBER, "s", "0.6", "dwell before closing the hand on sight alone (ours)"},
 };
 
@@ -126,8 +127,8 @@ class SyntheticOperator final : public haptel::sdk::InputDevice {
     plan.g_closed = p.number("g_closed_rad");
     op::MindParams mind;
     mind.max_step_m = p.number("max_step_m");
-    mind.jump_level = p.number("jump_level");
-    mind.jump_rise = p.number("jump_rise");
+    mind.strong_level = p.number("strong_level");
+    mind.blocked_lag_m = p.number("blocked_lag_m");
     mind.visual_confirm_s = p.number("visual_confirm_s");
     mind.grasp_feel_m = p.number("grasp_feel_m");
     if (!(mind.max_step_m > 0.005)) throw ConfigError("max_step_m: expected more than 5 mm");

@@ -23,6 +23,7 @@ struct Trial {
   op::Mind mind;
   Eigen::Isometry3d T_B_E, T_B_E0, T_L_H0;
   bool was_clutched = false;
+  double wall_y = -1e9;  // an immovable wall: the robot hand cannot go below this y
 
   static op::Subject person() {
     op::Subject s;
@@ -78,6 +79,7 @@ struct Trial {
     }
     was_clutched = hand.clutch();
     if (hand.clutch()) T_B_E = T_B_E0 * (T_L_H0.inverse() * T_L_H);
+    T_B_E.translation().y() = std::max(T_B_E.translation().y(), wall_y);
     haptel_operator_view v{};
     v.struct_size = sizeof v;
     v.t_ns = static_cast<int64_t>(std::llround(t * 1e9));
@@ -150,30 +152,73 @@ TEST(OperatorReactions, TheSamePersonMovesTheSameWayUntilTheFirstFeltContact) {
   }
 }
 
-TEST(OperatorReactions, ASuddenForearmContactIsAHardObstacleASlowOneIsPushedThrough) {
-  const double t_contact = 2.0 + 25 * kDt;
-  auto forearm = [](double t, double level) {
-    haptel_haptic_frame f{};
-    f.struct_size = sizeof f;
-    f.t_ns = static_cast<int64_t>(std::llround(t * 1e9));
-    std::snprintf(f.site, sizeof f.site, "forearm");
-    f.n_actuators = 4;
-    f.intensity[2] = level;
-    return f;
-  };
-  Trial hard, soft;
-  for (int k = 0; k * kDt < 4.0; ++k) {
-    const double t = k * kDt;
-    hard.cycle(t);
-    soft.cycle(t);
-    const double since = t - t_contact;
-    if (since > -1e-9 && std::fmod(since + 1e-9, 0.2) < kDt) {
-      hard.touch.feel(forearm(t, 0.7));                                 // jumps to 70 % at once
-      soft.touch.feel(forearm(t, std::min(0.4, 0.08 + 0.03 * since / 0.2)));  // creeps up from 8 %
-    }
+namespace {
+
+// When a free run's robot hand reaches y = -0.05 (it moves towards -y): where the tests put a wall.
+double time_at_wall() {
+  Trial free;
+  for (int k = 0; k * kDt < 6.0; ++k) {
+    free.cycle(k * kDt);
+    if (free.T_B_E.translation().y() <= -0.05) return k * kDt;
   }
-  EXPECT_GT(hard.first_event("back_off", t_contact), 0);
-  EXPECT_GT(hard.first_event("turn", t_contact), 0);
-  EXPECT_LT(soft.first_event("back_off", t_contact), 0);
-  EXPECT_GT(soft.first_event("feel_soft", t_contact), 0);
+  return -1;
+}
+
+haptel_haptic_frame forearm_frame(double t, double level) {
+  haptel_haptic_frame f{};
+  f.struct_size = sizeof f;
+  f.t_ns = static_cast<int64_t>(std::llround(t * 1e9));
+  std::snprintf(f.site, sizeof f.site, "forearm");
+  f.n_actuators = 4;
+  f.intensity[2] = level;
+  return f;
+}
+
+// Runs 5 s; from t_contact strong forearm frames every 0.2 s if `feel`.
+void run_forearm(Trial& trial, bool feel, double t_contact) {
+  for (int k = 0; k * kDt < 5.0; ++k) {
+    const double t = k * kDt;
+    trial.cycle(t);
+    const double since = t - t_contact;
+    if (feel && since > -1e-9 && std::fmod(since + 1e-9, 0.2) < kDt) trial.touch.feel(forearm_frame(t, 0.7));
+  }
+}
+
+bool logged(const Trial& trial, const std::string& text) {
+  for (const auto& row : trial.log.rows())
+    if (row.find(text) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(OperatorReactions, AStrongForearmContactWithTheHandSeenStoppedIsHardOneThatGivesIsPushedThrough) {
+  const double t_wall = time_at_wall();
+  ASSERT_GT(t_wall, 0.5);
+  Trial hard, soft;
+  hard.wall_y = -0.05;  // the obstacle does not give
+  run_forearm(hard, true, t_wall);
+  run_forearm(soft, true, t_wall);  // felt as strongly, but the robot hand moves on: it gives
+  EXPECT_TRUE(logged(hard, "a hard obstacle")) << "no hard-obstacle reaction";
+  EXPECT_GT(hard.first_event("turn", t_wall), 0);
+  EXPECT_LT(soft.first_event("back_off", t_wall), 0);
+  EXPECT_GT(soft.first_event("feel_soft", t_wall), 0);
+}
+
+TEST(OperatorReactions, WithoutTheArmbandsABlockIsOnlySeenAndLater) {
+  const double t_wall = time_at_wall();
+  Trial felt, blind;
+  felt.wall_y = blind.wall_y = -0.05;
+  run_forearm(felt, true, t_wall);
+  run_forearm(blind, false, t_wall);
+  const double t_felt = felt.first_event("back_off", t_wall), t_blind = blind.first_event("back_off", t_wall);
+  ASSERT_GT(t_blind, 0) << "the blocked robot hand was never noticed";
+  EXPECT_TRUE(logged(blind, "blocked (seen)"));
+  EXPECT_FALSE(logged(blind, "a hard obstacle"));
+  ASSERT_GT(t_felt, 0);
+  // Seeing alone needs the visual delay, the lag to show and a visual reaction time; feeling it too
+  // answers as soon as the stop is visible.
+  EXPECT_LT(t_felt, t_blind);
+
+  EXPECT_GE(t_blind - t_wall, blind.subject.visual_delay_s + blind.subject.visual_reaction_s);
 }

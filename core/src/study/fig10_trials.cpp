@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -80,7 +81,16 @@ std::vector<FigObstacle> obstacles_of_scene(const std::string& scene_path) {
     for (std::size_t i = 0; i < 3 && i < size.size(); ++i) f.size[i] = size[i];
     const auto xyz = o["pose"]["xyz"].as<std::vector<double>>();
     for (std::size_t i = 0; i < 3 && i < xyz.size(); ++i) f.xyz[i] = xyz[i];
-    if (o["pose"]["rpy"]) f.yaw = o["pose"]["rpy"].as<std::vector<double>>().at(2);
+    std::vector<double> rpy{0.0, 0.0, 0.0};
+    if (o["pose"]["rpy"]) rpy = o["pose"]["rpy"].as<std::vector<double>>();
+    f.yaw = rpy.at(2);
+    // A cylinder lying on its side (rolled or pitched a quarter turn) is drawn as the box it fills.
+    if (f.shape == "cylinder" && (std::abs(rpy.at(0)) > 0.7 || std::abs(rpy.at(1)) > 0.7)) {
+      const double r = f.size[0], length = f.size[1];
+      f.shape = "box";
+      f.size = std::abs(rpy.at(0)) > 0.7 ? std::array<double, 3>{2 * r, length, 2 * r}
+                                         : std::array<double, 3>{length, 2 * r, 2 * r};
+    }
     f.soft = o["material"].as<std::string>("") == "soft";
     out.push_back(f);
   }
@@ -114,8 +124,8 @@ void write_fig10_of_study(const std::string& dir, const std::vector<TrialRecord>
     const auto& r = trials[static_cast<std::size_t>(i)];
     const fs::path trial_dir = fs::path(dir) / r.dir;
     trial[k] = fig10_trial_from_log((trial_dir / "log.csv").string(),
-                                    std::string(envs[k]) + ", target " + r.target + ", subject " +
-                                        std::to_string(r.subject) + " (" + r.outcome + ")");
+                                    std::string(envs[k]) + " " + r.target + ", subject " + std::to_string(r.subject) +
+                                        ", " + r.outcome);
     try {
       const std::string scene = scene_of_trial(trial_dir);
       if (!scene.empty()) obstacles[k] = obstacles_of_scene(scene);
