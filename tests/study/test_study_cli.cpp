@@ -1,5 +1,5 @@
 // A small study through the real executable: every trial an ordinary `haptel run` with its own folder;
-// trials.csv, the statistics and the figures written; two shards merged give exactly the single run's
+// trials.csv, the statistics and the figures written; four shards merged give exactly the single run's
 // trials.csv and stats.json; `haptel study report` prints the table.
 #include <gtest/gtest.h>
 
@@ -25,7 +25,7 @@ const std::string kStudy = std::string(HAPTEL_SOURCE_DIR) + "/assets/studies/pap
 const std::string kSmall = " --subjects 1 --repetitions 1 --set duration_s=10";
 }  // namespace
 
-TEST(StudyCli, ASmallStudyRunsWholeAndInShardsThatMergeToTheSame) {
+TEST(StudyCli, ASmallStudyRunsWholeAndInFourShardsThatMergeToTheSame) {
   const fs::path root = fs::temp_directory_path() / ("haptel_study_" + std::to_string(::getpid()));
   fs::remove_all(root);
   const std::string exe = HAPTEL_EXE;
@@ -44,13 +44,15 @@ TEST(StudyCli, ASmallStudyRunsWholeAndInShardsThatMergeToTheSame) {
     EXPECT_TRUE(fs::exists(root / "whole" / t.dir / "operator.csv")) << t.dir;
     EXPECT_NE(t.outcome, "fault") << t.dir << ": " << t.stop_cause;
   }
-  for (int k = 1; k <= 2; ++k) {
+  std::string shards;
+  for (int k = 1; k <= 4; ++k) {
     const auto shard = haptel_test::run_command(exe + " study run " + kStudy + kSmall + " --shard " + std::to_string(k) +
-                                                "/2 --out " + (root / ("s" + std::to_string(k))).string() + " 2>&1");
+                                                "/4 --out " + (root / ("s" + std::to_string(k))).string() + " 2>&1");
     ASSERT_EQ(shard.code, 0) << shard.out;
+    shards += " " + (root / ("s" + std::to_string(k))).string();
   }
-  const auto merged = haptel_test::run_command(exe + " study merge " + (root / "s1").string() + " " +
-                                               (root / "s2").string() + " --out " + (root / "merged").string() + " 2>&1");
+  const auto merged =
+      haptel_test::run_command(exe + " study merge" + shards + " --out " + (root / "merged").string() + " 2>&1");
   ASSERT_EQ(merged.code, 0) << merged.out;
   EXPECT_EQ(slurp(root / "merged" / "trials.csv"), slurp(root / "whole" / "trials.csv"));
   EXPECT_EQ(slurp(root / "merged" / "stats.json"), slurp(root / "whole" / "stats.json"));
