@@ -42,7 +42,7 @@ TEST(Loader, AcceptsAWellFormedPlugin) {
   EXPECT_EQ(info.kind(), HAPTEL_KIND_BACKEND);
   EXPECT_STREQ(info.descriptor->version, "2.3.4");
   EXPECT_EQ(info.descriptor->abi_major, HAPTEL_ABI_MAJOR);
-  ASSERT_EQ(info.descriptor->n_params, 3u);
+  ASSERT_EQ(info.descriptor->n_params, 4u);
   EXPECT_STREQ(info.descriptor->params[1].key, "name");
   EXPECT_EQ(info.descriptor->params[1].default_value, nullptr);  // required
 }
@@ -125,6 +125,25 @@ TEST(Instances, ExceptionInACallBecomesEInternalWithItsMessage) {
   EXPECT_EQ(b.last_error(), "exception: boom from read_state");
 }
 
+TEST(Instances, AFailedActivateSaysThePluginsReason) {
+  plugin::PluginInfo info;
+  std::string reason;
+  ASSERT_TRUE(plugin::load_plugin_file(HAPTEL_FIXTURE_good, info, reason)) << reason;
+  const haptel_host host = test_host();
+  const auto p = params({{"gain", "1"}, {"name", "x"}, {"throw_in_read", "false"}, {"fail_activate", "true"}});
+  plugin::BackendInstance b(info, &host, p);
+  haptel_backend_info bi{};
+  b.configure(bi);
+  try {
+    b.activate();
+    FAIL() << "activate succeeded";
+  } catch (const plugin::PluginError& e) {
+    EXPECT_EQ(e.status, HAPTEL_E_IO);
+    // The reason is read after the call that set it, not before.
+    EXPECT_NE(std::string(e.what()).find("the arm's brakes did not release"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Instances, ParametersReachThePlugin) {
   plugin::PluginInfo info;
   std::string reason;
@@ -162,11 +181,11 @@ TEST(ParamValidation, ChecksTheBlockAgainstThePluginSchema) {
     config::validate_plugin_params("trial.yaml", block, schema);
     FAIL();
   } catch (const config::ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("trial.yaml:6: backend.gian: unknown key for plug-in 'good_backend' (it takes: gain, name, throw_in_read)", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("trial.yaml:6: backend.gian: unknown key for plug-in 'good_backend' (it takes: gain, name, throw_in_read, fail_activate)", 0), 0u) << e.what();
   }
   block.params = {{"name", "n", false, false, 4}};
   const auto kv = config::validate_plugin_params("trial.yaml", block, schema);
-  ASSERT_EQ(kv.size(), 3u);
+  ASSERT_EQ(kv.size(), 4u);
   EXPECT_EQ(kv[0], (std::pair<std::string, std::string>{"gain", "2.5"}));  // default filled in
   EXPECT_EQ(kv[2], (std::pair<std::string, std::string>{"throw_in_read", "false"}));
 }

@@ -70,7 +70,11 @@ void BackendInstance::configure(haptel_backend_info& info) {
     throw PluginError(HAPTEL_E_CONFIG, "plug-in '" + info_.name() + "' reports a control period of " + std::to_string(info.period_ns) + " ns");
 }
 
-void BackendInstance::activate() { check(vt_->activate(inst_), info_, "activate", last_error()); }
+// The call runs before last_error() is read: both as arguments of one call would be unordered.
+void BackendInstance::activate() {
+  const haptel_status s = vt_->activate(inst_);
+  check(s, info_, "activate", last_error());
+}
 
 std::string BackendInstance::last_error() const { return error_text(vt_->last_error, inst_); }
 
@@ -103,7 +107,10 @@ InputInstance::~InputInstance() {
   vt_->destroy(inst_);
 }
 
-void InputInstance::start() { check(vt_->start(inst_), info_, "start", last_error()); }
+void InputInstance::start() {
+  const haptel_status s = vt_->start(inst_);
+  check(s, info_, "start", last_error());
+}
 
 std::string InputInstance::last_error() const { return error_text(vt_->last_error, inst_); }
 
@@ -132,7 +139,8 @@ std::vector<haptel_haptic_site> HapticInstance::sites() {
   for (uint32_t i = 0; i < n; ++i) {
     haptel_haptic_site site{};
     site.struct_size = sizeof(site);
-    check(vt_->site(inst_, i, &site), info_, "site", last_error());
+    const haptel_status s = vt_->site(inst_, i, &site);
+    check(s, info_, "site", last_error());
     if (site.n_actuators > HAPTEL_MAX_ACTUATORS)
       throw PluginError(HAPTEL_E_CONFIG, "plug-in '" + info_.name() + "' site " + site.name + " has " +
                                              std::to_string(site.n_actuators) + " actuators (max " +
@@ -142,7 +150,10 @@ std::vector<haptel_haptic_site> HapticInstance::sites() {
   return out;
 }
 
-void HapticInstance::start() { check(vt_->start(inst_), info_, "start", last_error()); }
+void HapticInstance::start() {
+  const haptel_status s = vt_->start(inst_);
+  check(s, info_, "start", last_error());
+}
 
 std::string HapticInstance::last_error() const { return error_text(vt_->last_error, inst_); }
 
