@@ -11,18 +11,12 @@
 #include <sstream>
 
 #include "log_table.hpp"
+#include "file_text.hpp"
 #include "run_command.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("haptel_operator_" + name + "_" + std::to_string(::getpid()));
@@ -60,9 +54,9 @@ TEST(OperatorPlugin, BehavesTheSameWithTheGroundTruthOff) {
                            "/assets/configs/study_trial.yaml --fast --duration 12 --set input.subject_seed=4";
   ASSERT_EQ(haptel_test::run_command(base + " --out " + on.string() + " 2>&1").code, 0);
   ASSERT_EQ(haptel_test::run_command(base + " --set truth.enabled=false --out " + off.string() + " 2>&1").code, 0);
-  const std::string decisions = slurp(on / "operator.csv");
+  const std::string decisions = haptel_test::file_text(on / "operator.csv");
   EXPECT_GT(std::count(decisions.begin(), decisions.end(), '\n'), 3) << decisions;
-  EXPECT_EQ(decisions, slurp(off / "operator.csv"));
+  EXPECT_EQ(decisions, haptel_test::file_text(off / "operator.csv"));
   const auto a = haptel_test::read_log(on / "log.csv");
   const auto b = haptel_test::read_log(off / "log.csv");
   ASSERT_EQ(a.rows.size(), b.rows.size());

@@ -8,18 +8,13 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "file_text.hpp"
 #include "run_command.hpp"
 #include "study/trial_table.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 const std::string kStudy = std::string(HAPTEL_SOURCE_DIR) + "/assets/studies/paper.yaml";
 // One subject, one repetition: the eight conditions, 10 s each.
 const std::string kSmall = " --subjects 1 --repetitions 1 --set duration_s=10";
@@ -54,8 +49,8 @@ TEST(StudyCli, ASmallStudyRunsWholeAndInFourShardsThatMergeToTheSame) {
   const auto merged =
       haptel_test::run_command(exe + " study merge" + shards + " --out " + (root / "merged").string() + " 2>&1");
   ASSERT_EQ(merged.code, 0) << merged.out;
-  EXPECT_EQ(slurp(root / "merged" / "trials.csv"), slurp(root / "whole" / "trials.csv"));
-  EXPECT_EQ(slurp(root / "merged" / "stats.json"), slurp(root / "whole" / "stats.json"));
+  EXPECT_EQ(haptel_test::file_text(root / "merged" / "trials.csv"), haptel_test::file_text(root / "whole" / "trials.csv"));
+  EXPECT_EQ(haptel_test::file_text(root / "merged" / "stats.json"), haptel_test::file_text(root / "whole" / "stats.json"));
   const auto report = haptel_test::run_command(exe + " study report " + (root / "merged").string() + " 2>&1");
   ASSERT_EQ(report.code, 0) << report.out;
   EXPECT_NE(report.out.find("SW"), std::string::npos) << report.out;

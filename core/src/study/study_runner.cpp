@@ -133,9 +133,8 @@ int run_study(const StudySpec& spec, const RunStudyOptions& o, std::ostream& out
     try {
       records.push_back(record_of(o.out_dir, t));
     } catch (const StudyError& e) {
-      TrialRecord r;  // a trial that left no summary counts as a fault, visibly
-      r.subject = t.subject, r.order = t.order, r.feedback = t.feedback, r.environment = t.environment;
-      r.target = t.target, r.repetition = t.repetition, r.seed = t.seed, r.dir = t.dir, r.outcome = "fault";
+      TrialRecord r = planned_record(t);  // a trial that left no summary counts as a fault, visibly
+      r.outcome = "fault";
       r.stop_cause = e.what();
       records.push_back(r);
     }

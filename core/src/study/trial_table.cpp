@@ -130,6 +130,19 @@ std::vector<TrialRecord> read_trials_csv(const std::string& path) {
   return out;
 }
 
+TrialRecord planned_record(const PlannedTrial& t) {
+  TrialRecord r;
+  r.subject = t.subject;
+  r.order = t.order;
+  r.feedback = t.feedback;
+  r.environment = t.environment;
+  r.target = t.target;
+  r.repetition = t.repetition;
+  r.seed = t.seed;
+  r.dir = t.dir;
+  return r;
+}
+
 TrialRecord record_of(const std::string& study_dir, const PlannedTrial& t) {
   const fs::path dir = fs::path(study_dir) / t.dir;
   std::ifstream in(dir / "summary.json");
@@ -140,15 +153,7 @@ TrialRecord record_of(const std::string& study_dir, const PlannedTrial& t) {
   } catch (const nlohmann::json::exception& e) {
     throw StudyError((dir / "summary.json").string() + ": " + e.what());
   }
-  TrialRecord r;
-  r.subject = t.subject;
-  r.order = t.order;
-  r.feedback = t.feedback;
-  r.environment = t.environment;
-  r.target = t.target;
-  r.repetition = t.repetition;
-  r.seed = t.seed;
-  r.dir = t.dir;
+  TrialRecord r = planned_record(t);
   const auto num = [&](const char* key) { return s.contains(key) && s[key].is_number() ? s[key].get<double>() : -1.0; };
   r.outcome = s.value("outcome", std::string("fault"));
   r.success = r.outcome == "success";

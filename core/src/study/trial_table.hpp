@@ -17,6 +17,9 @@ void write_trials_csv(const std::string& path, const std::vector<TrialRecord>& t
 // Throws StudyError naming the file and line of a malformed row.
 std::vector<TrialRecord> read_trials_csv(const std::string& path);
 
+// A record of the trial's design cell alone (no result yet).
+TrialRecord planned_record(const PlannedTrial& planned);
+
 // The record of a trial that has run in `study_dir / planned.dir`: its summary's outcome and metrics,
 // and from its log the ground truth's contact onsets. Throws StudyError when the folder holds no result.
 TrialRecord record_of(const std::string& study_dir, const PlannedTrial& planned);
