@@ -32,6 +32,7 @@ add_dependencies(test_input_leap_plugin haptel_input_leap)
 haptel_add_test(test_input_tools SOURCES test_input_tools.cpp
   LIBRARIES haptel_input_tools haptel_leap_emulator nlohmann_json::nlohmann_json)
 add_dependencies(test_input_tools haptel_input_recorded haptel_input_leap)
+target_compile_definitions(test_input_tools PRIVATE HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # A stand-in libLeapC.so (the LeapC C API at the hardware edge), in a folder of its own the plug-in
 # searches, as it would search for Ultraleap's.

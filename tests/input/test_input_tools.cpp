@@ -94,6 +94,17 @@ TEST(InputTools, ShowPlaysTheConfiguredRecording) {
   }
 }
 
+TEST(InputTools, AShippedConfigsRecordingIsFoundAsHaptelRunFindsIt) {
+  // default.yaml names recordings/grasp_lift.csv relative to the asset folder, not the working directory.
+  std::ostringstream log, out;
+  auto session = it::InputSession::from_config(std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/default.yaml", {}, log);
+  it::ShowOptions o;
+  o.n = 2;
+  o.pacing = it::Pacing::Fast;
+  std::atomic<bool> stop{false};
+  EXPECT_EQ(it::show(*session, o, out, stop), 2) << log.str();
+}
+
 TEST(InputTools, BadInputBlockNamesFileLineAndKey) {
   const TempFile cfg("c.yaml", config_for("  plugin: recorded_poses\n  file: x.csv\n  speeed: 2\n"));
   std::ostringstream log;

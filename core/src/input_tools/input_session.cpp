@@ -1,6 +1,7 @@
 #include "input_tools/input_session.hpp"
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <stdexcept>
@@ -44,7 +45,7 @@ int64_t steady_ns() {
 struct InputSession::Impl {
   HostContext host_ctx;
   haptel_host host{};
-  std::string urdf_path, scene_path;
+  std::string urdf_path, scene_path, config_dir, asset_dir = loop::asset_dir();
   std::string run_mode = "realtime";
   plugin::Registry registry;
   std::unique_ptr<plugin::InputInstance> input;
@@ -59,6 +60,9 @@ struct InputSession::Impl {
     host.urdf_path = urdf_path.c_str();
     host.scene_path = scene_path.c_str();
     host.out_dir = "";
+    // A plug-in resolves its relative paths as in `haptel run`: the config's folder, then the assets.
+    host.config_dir = config_dir.c_str();
+    host.asset_dir = asset_dir.c_str();
   }
 };
 
@@ -73,6 +77,7 @@ std::unique_ptr<InputSession> InputSession::from_config(const std::string& confi
       config::load_trial_config(config_path, overrides, loop::asset_dir(), stages::stage_schema());
   impl->urdf_path = cfg.urdf_path;
   impl->scene_path = cfg.scene_path;
+  impl->config_dir = std::filesystem::absolute(cfg.file).parent_path().string();
   impl->run_mode = cfg.values.string("run.mode");
   impl->init_host(log);
   impl->host.seed = static_cast<uint64_t>(cfg.values.integer("run.seed"));
