@@ -141,6 +141,22 @@ TEST(Cli, TheShippedReachRecordingDrivesTheRobotToTheBallArea) {
   fs::remove_all(out);
 }
 
+TEST(Cli, TheShippedLeapConfigRunsAndTheRobotHoldsWithoutATrackedHand) {
+  // No Leap service on that port: the hand is never tracked, so the robot must not move.
+  const fs::path out = scratch("leap");
+  const Result r = haptel("run " + std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/leap.yaml --fast --duration 1 " +
+                          "--set input.port=1 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const haptel_test::LogTable log = haptel_test::read_log(out / "log.csv");
+  ASSERT_GT(log.rows.size(), 100u);
+  for (std::size_t k = 0; k < log.rows.size(); ++k) {
+    ASSERT_EQ(log.at(k, "tracking"), 0) << k;
+    ASSERT_NEAR(log.at(k, "E_x"), log.at(0, "E_x"), 1e-3) << k;
+    ASSERT_NEAR(log.at(k, "E_z"), log.at(0, "E_z"), 1e-3) << k;
+  }
+  fs::remove_all(out);
+}
+
 TEST(Cli, ReportReadsTheSummary) {
   const fs::path out = scratch("report");
   ASSERT_EQ(haptel("run " + std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/fake.yaml --out " + out.string() +
