@@ -157,6 +157,18 @@ TEST(Cli, TheShippedLeapConfigRunsAndTheRobotHoldsWithoutATrackedHand) {
   fs::remove_all(out);
 }
 
+TEST(Cli, ADurationThatIsNotAPositiveFiniteTimeIsRefused) {
+  const std::string fake = "run " + std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/fake.yaml -q --duration ";
+  for (const char* bad : {"inf", "1e300", "-1", "nan", "0"}) {
+    const Result r = haptel(fake + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("--duration: expected a duration"), std::string::npos) << bad << ": " << r.out;
+  }
+  const Result tiny = haptel(fake + "1e-9");
+  EXPECT_EQ(tiny.code, 2) << tiny.out;
+  EXPECT_NE(tiny.out.find("shorter than one control period"), std::string::npos) << tiny.out;
+}
+
 TEST(Cli, ReportReadsTheSummary) {
   const fs::path out = scratch("report");
   ASSERT_EQ(haptel("run " + std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/fake.yaml --out " + out.string() +

@@ -24,7 +24,7 @@ void add_run(CLI::App& app) {
   CLI::App* run = app.add_subcommand("run", "Run a trial: load the plug-ins a config names and drive the control loop");
   run->add_option("config", args->config, "Trial config (YAML); default: assets/configs/default.yaml");
   run->add_option("--out", args->out, "Output folder for log.csv and summary.json (and plug-in outputs)");
-  run->add_option("--duration", args->duration, "Trial length in seconds (overrides run.duration_s)");
+  auto* duration = run->add_option("--duration", args->duration, "Trial length in seconds (overrides run.duration_s)");
   auto* rt = run->add_flag("--realtime", args->realtime, "Pace the loop to the wall clock (a human operator)");
   auto* fast = run->add_flag("--fast", args->fast, "Step a simulated backend as fast as possible (deterministic)");
   rt->excludes(fast);
@@ -32,11 +32,11 @@ void add_run(CLI::App& app) {
   run->add_option("--calibration", args->calibration,
                   "Estimator joint model from `haptel calibrate` (its estimation.* keys; --set still wins)");
   run->add_flag("--quiet,-q", args->quiet, "Print only errors");
-  run->callback([args] {
+  run->callback([args, duration] {
     haptel::loop::RunOptions options;
     options.config_path = args->config;
     options.out_dir = args->out;
-    if (args->duration >= 0) options.duration_s = args->duration;
+    if (duration->count() > 0) options.duration_s = args->duration;  // checked with the config's
     if (args->realtime) options.mode = "realtime";
     if (args->fast) options.mode = "fast";
     if (!args->calibration.empty()) {

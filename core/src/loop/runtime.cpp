@@ -61,6 +61,7 @@ std::string default_config_path() { return (fs::path(asset_dir()) / "configs" / 
 namespace {
 
 constexpr std::size_t kMaxTrueContacts = 128;  // backend contact points per cycle the ground truth takes
+constexpr double kMaxDurationS = 1e6;           // ~11.6 days: longer is a typo, and runs forever in practice
 
 // The host services handed to every plug-in. Messages go to stderr under a lock: plug-ins log rarely
 // (connection changes, errors), never per cycle.
@@ -157,8 +158,10 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     return kExitUsage;
   }
   const double duration_s = options.duration_s.value_or(values.number("run.duration_s"));
-  if (!(duration_s > 0)) {
-    error = cfg.file + ": run.duration_s: expected a positive duration, got " + std::to_string(duration_s);
+  if (!(duration_s > 0 && duration_s <= kMaxDurationS)) {  // NaN and inf fail too
+    error = (options.duration_s ? std::string("--duration") : cfg.file + ": run.duration_s") +
+            ": expected a duration in (0, " + std::to_string(static_cast<long long>(kMaxDurationS)) + "] s, got " +
+            std::to_string(duration_s);
     return kExitUsage;
   }
   const std::string clutch_source = values.string("clutch.source");
@@ -307,6 +310,12 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   if (input->sees()) operator_view = std::make_unique<OperatorViewBuilder>(hand_links(*model));
   const double period_s = static_cast<double>(info.period_ns) * 1e-9;
   const uint64_t planned_cycles = static_cast<uint64_t>(std::llround(duration_s / period_s));
+  if (planned_cycles == 0) {
+    backend->stop();
+    error = "the trial (" + std::to_string(duration_s) + " s) is shorter than one control period (" +
+            std::to_string(period_s) + " s): nothing would run";
+    return kExitUsage;
+  }
   const uint64_t max_cycles = std::min<uint64_t>(planned_cycles, options.max_cycles.value_or(planned_cycles));
   const int64_t log_every = std::max<long long>(1, values.integer("run.log_every"));
   const bool realtime = mode == "realtime";
