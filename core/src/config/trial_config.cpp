@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -12,8 +13,6 @@
 namespace haptel::config {
 
 namespace fs = std::filesystem;
-
-
 
 namespace {
 
@@ -28,6 +27,30 @@ std::string where(const std::string& file, const YAML::Node& node) {
 [[noreturn]] void fail(const std::string& file, const YAML::Node& node, const std::string& key,
                        const std::string& what) {
   throw ConfigError(where(file, node) + ": " + key + ": " + what);
+}
+
+// yaml-cpp keeps the last of two equal keys without a word: a config that says a thing twice is an error,
+// and so is a key that is not a plain word (a list or a map as a key).
+void check_keys(const std::string& file, const YAML::Node& node, const std::string& prefix) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) check_keys(file, node[i], prefix + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> seen;
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar())
+      throw ConfigError(where(file, kv.first) + ": " + (prefix.empty() ? "" : prefix + ": ") +
+                        "expected a key name, got a " + (kv.first.IsMap() ? "map" : "list"));
+    const std::string key = kv.first.Scalar();
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    const int line = kv.first.Mark().line + 1;
+    if (const auto it = seen.find(key); it != seen.end())
+      throw ConfigError(file + ":" + std::to_string(line) + ": " + path + ": given twice (first at line " +
+                        std::to_string(it->second) + ")");
+    seen.emplace(key, line);
+    check_keys(file, kv.second, path);
+  }
 }
 
 std::string trim(const std::string& s) {
@@ -270,6 +293,8 @@ TrialConfig load_trial_config(const std::string& path, const std::vector<std::st
   cfg.file = path;
   cfg.asset_dir = asset_dir;
   YAML::Node root;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a folder, expected a trial config file (YAML)");
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
@@ -278,6 +303,7 @@ TrialConfig load_trial_config(const std::string& path, const std::vector<std::st
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(path + ": expected a YAML map at the top level");
+  check_keys(path, root, "");
   for (const auto& o : overrides) apply_override(root, o);
 
   const std::vector<SchemaEntry> schema = full_schema(pipeline_schema);

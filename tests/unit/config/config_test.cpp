@@ -77,6 +77,23 @@ TEST_F(ConfigFiles, MinimalFileGetsEveryDefault) {
   EXPECT_EQ(c.urdf_path, (dir_ / "assets" / "urdf" / "ur5.urdf").string());
 }
 
+TEST_F(ConfigFiles, AKeyGivenTwiceNamesBothLines) {
+  EXPECT_EQ(error_of(std::string(kMinimal) + "run:\n  seed: 3\n  duration_s: 5\n  seed: 4\n"),
+            file() + ":8: run.seed: given twice (first at line 6)");
+  EXPECT_EQ(error_of("backend:\n  plugin: fake\n  plugin: bullet\ninput: {plugin: recorded_poses, file: a.csv}\n"),
+            file() + ":3: backend.plugin: given twice (first at line 2)");
+}
+
+TEST_F(ConfigFiles, AKeyThatIsNotAWordAndAFolderAreConfigErrors) {
+  EXPECT_EQ(error_of(std::string(kMinimal) + "? [a, b]\n: 1\n"), file() + ":5: expected a key name, got a list");
+  try {
+    load_trial_config(dir_.string(), {}, (dir_ / "assets").string(), kPipelineSchema);
+    FAIL() << "a folder was accepted as a config";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), dir_.string() + ": is a folder, expected a trial config file (YAML)");
+  }
+}
+
 TEST_F(ConfigFiles, UnknownKeyNamesFileLineAndKey) {
   const std::string e = error_of(std::string(kMinimal) + "control:\n  ik_lambda: 0.1\n  ik_lamda: 0.2\n");
   EXPECT_EQ(e, file() + ":7: control.ik_lamda: unknown key (see README.md 'Config format' for the keys)");
