@@ -55,6 +55,34 @@ std::array<uint8_t, 4> unpack(uint32_t v) {
           static_cast<uint8_t>(v >> 24)};
 }
 
+// Two armband instances of one trial must not write one file: the first takes haptics.csv, the next
+// haptics_2.csv, and so on, while it lives.
+std::mutex& csv_paths_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::vector<std::string>& claimed_csv_paths() {
+  static std::vector<std::string> paths;
+  return paths;
+}
+std::string claim_csv_path(const std::string& out_dir) {
+  std::lock_guard lock(csv_paths_mutex());
+  auto& claimed = claimed_csv_paths();
+  for (int n = 1;; ++n) {
+    const std::string name = n == 1 ? "haptics.csv" : "haptics_" + std::to_string(n) + ".csv";
+    const std::string path = (std::filesystem::path(out_dir) / name).string();
+    if (std::find(claimed.begin(), claimed.end(), path) == claimed.end()) {
+      claimed.push_back(path);
+      return path;
+    }
+  }
+}
+void release_csv_path(const std::string& path) {
+  std::lock_guard lock(csv_paths_mutex());
+  auto& claimed = claimed_csv_paths();
+  claimed.erase(std::remove(claimed.begin(), claimed.end(), path), claimed.end());
+}
+
 class VirtualArmband final : public sdk::HapticDevice {
  public:
   VirtualArmband(const sdk::Host& host, const sdk::Params& p) : host_(host) {
@@ -67,12 +95,14 @@ class VirtualArmband final : public sdk::HapticDevice {
     else if (display == "off") display_ = false;
     else if (display == "auto") display_ = host.realtime() && ::isatty(STDOUT_FILENO) == 1;
     else throw sdk::ConfigError("display: expected auto, on or off, got '" + display + "'");
-    if (p.boolean("csv") && !host.out_dir().empty())
-      csv_path_ = (std::filesystem::path(host.out_dir()) / "haptics.csv").string();
+    if (p.boolean("csv") && !host.out_dir().empty()) csv_path_ = claim_csv_path(host.out_dir());
     color_ = display_ && ::isatty(STDOUT_FILENO) == 1;
   }
 
-  ~VirtualArmband() override { stop(); }
+  ~VirtualArmband() override {
+    stop();
+    if (!csv_path_.empty()) release_csv_path(csv_path_);
+  }
 
   static std::span<const haptel_param_spec> params() { return kParams; }
 

@@ -46,6 +46,30 @@ std::string read_file(const fs::path& p) {
   return ss.str();
 }
 
+TEST(VirtualArmband, TwoInstancesOfOneTrialWriteTwoFiles) {
+  TempDir dir("haptel_virtual_two");
+  RecordingHost host;
+  host.set_out_dir(dir.path.string());
+  {
+    HapticInstance a(library(), host, {{"display", "off"}});
+    HapticInstance b(library(), host, {{"display", "off"}});
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a.start(), HAPTEL_OK) << a.last_error();
+    ASSERT_EQ(b.start(), HAPTEL_OK) << b.last_error();
+    ASSERT_EQ(a.write(0, 0, {1.0, 0.0, 0.0, 0.0}), HAPTEL_OK);
+    ASSERT_EQ(b.write(0, 0, {0.0, 0.0, 0.0, 1.0}), HAPTEL_OK);
+    a.stop();
+    b.stop();
+  }
+  const std::string first = read_file(dir.path / "haptics.csv"), second = read_file(dir.path / "haptics_2.csv");
+  EXPECT_NE(first.find(",255,0,0,0"), std::string::npos) << first;
+  EXPECT_NE(second.find(",0,0,0,255"), std::string::npos) << second;
+  // Both gone: the next trial's single armband writes haptics.csv again.
+  HapticInstance again(library(), host, {{"display", "off"}});
+  ASSERT_EQ(again.start(), HAPTEL_OK);
+  again.stop();
+}
+
 TEST(VirtualArmband, RecordsEveryFrameWithItsTimeAndZerosAtStop) {
   TempDir dir("haptel_virtual_csv");
   RecordingHost host;
