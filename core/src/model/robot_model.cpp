@@ -239,11 +239,17 @@ RobotModel::RobotModel(const ModelSpec& spec) : impl_(std::make_unique<Impl>()) 
   urdf::LinkConstSharedPtr tip_link = urdf_model->getLink(tip);
   if (!tip_link) fail(path, "tip link '" + tip + "' not found (ModelSpec::tip_link)");
   std::vector<urdf::LinkConstSharedPtr> path_links;  // tip first
+  std::vector<urdf::LinkSharedPtr> all_links;
+  urdf_model->getLinks(all_links);
   for (urdf::LinkConstSharedPtr l = tip_link; l->name != base; l = l->getParent()) {
     if (!l->getParent()) {
       fail(path, "link '" + tip + "' is not below base link '" + base + "': the root of its tree is '" +
                      l->name + "'");
     }
+    // A path longer than the model has links has come round to a link it passed: a kinematic loop.
+    if (path_links.size() > all_links.size())
+      fail(path, "link '" + tip + "' is in a kinematic loop (its parents lead back to link '" + l->name +
+                     "'), not below base link '" + base + "'");
     path_links.push_back(l);
   }
   std::reverse(path_links.begin(), path_links.end());

@@ -653,6 +653,26 @@ TEST(RobotModelErrors, UnknownLinksAndWrongChains) {
   EXPECT_NE(error_of(spec).find("is not below base link 'tip'"), std::string::npos) << error_of(spec);
 }
 
+TEST(RobotModelErrors, AKinematicLoopIsAnErrorNotAHang) {
+  // a and b are each other's parent: walking up from a never reaches the base.
+  TempDir dir;
+  const std::string urdf = dir.write(
+      "loop.urdf",
+      "<robot name='loop'><link name='base_link'/><link name='a'/><link name='b'/><link name='c'/>"
+      "<joint name='j0' type='fixed'><parent link='base_link'/><child link='c'/></joint>"
+      "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"
+      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint>"
+      "<joint name='j2' type='revolute'><parent link='b'/><child link='a'/><axis xyz='0 0 1'/>"
+      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>");
+  ModelSpec spec;
+  spec.urdf_path = urdf;
+  spec.flange_link = spec.sensor_link = "";
+  spec.tip_link = "a";
+  const std::string msg = error_of(spec);
+  EXPECT_NE(msg.find("kinematic loop"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(urdf), std::string::npos) << msg;
+}
+
 TEST(RobotModelErrors, UnsupportedJointTypeNamesTheJoint) {
   TempDir dir;
   std::string text = two_link_urdf(true);
