@@ -233,8 +233,11 @@ TEST_F(Loop, HapticFramesAtThePeriodAndAtOnceOnOnset) {
   EXPECT_EQ(forearm_t[2], 400000000);
 }
 
-TEST(Signals, SigintLeavesACompleteSummaryAndExitsZero) {
-  const fs::path out = fs::temp_directory_path() / ("haptel_sigint_" + std::to_string(::getpid()));
+namespace {
+// Starts a realtime run, waits until it logs, sends `signal_number` and checks what it leaves.
+void interrupt_a_run(int signal_number, int expected_exit) {
+  const fs::path out = fs::temp_directory_path() / ("haptel_signal_" + std::to_string(::getpid()) + "_" +
+                                                    std::to_string(signal_number));
   fs::remove_all(out);
   const fs::path cfg = out.string() + ".yaml";
   std::ofstream(cfg) << "backend: {plugin: fake}\ninput: {plugin: scripted_input}\nrobot: {urdf: " << HAPTEL_URDF << "}\n";
@@ -249,15 +252,16 @@ TEST(Signals, SigintLeavesACompleteSummaryAndExitsZero) {
   // wait until the run is logging, then interrupt it
   for (int i = 0; i < 200 && !fs::exists(out / "log.csv"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  ASSERT_EQ(kill(child, SIGINT), 0);
+  ASSERT_EQ(kill(child, signal_number), 0);
   int status = 0;
   ASSERT_EQ(waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(WEXITSTATUS(status), expected_exit);  // 128 + the signal, as a shell reports it
   std::ifstream js(out / "summary.json");
   std::stringstream ss;
   ss << js.rdbuf();
   EXPECT_NE(ss.str().find("\"outcome\": \"interrupted\""), std::string::npos) << ss.str();
+  EXPECT_NE(ss.str().find("\"exit_code\": " + std::to_string(expected_exit)), std::string::npos) << ss.str();
   // every cycle the summary counts is in the log
   std::ifstream log(out / "log.csv");
   long rows = -1;
@@ -267,3 +271,8 @@ TEST(Signals, SigintLeavesACompleteSummaryAndExitsZero) {
   fs::remove_all(out);
   fs::remove(cfg);
 }
+}  // namespace
+
+TEST(Signals, SigintLeavesACompleteSummaryAndExits130) { interrupt_a_run(SIGINT, 130); }
+
+TEST(Signals, SigtermLeavesACompleteSummaryAndExits143) { interrupt_a_run(SIGTERM, 143); }

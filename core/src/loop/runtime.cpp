@@ -34,8 +34,16 @@ std::atomic<bool>& stop_requested() {
   return flag;
 }
 
+std::atomic<int>& stop_signal() {
+  static std::atomic<int> signal_number{0};
+  return signal_number;
+}
+
 namespace {
-extern "C" void on_stop_signal(int) { stop_requested().store(true); }
+extern "C" void on_stop_signal(int signal_number) {
+  stop_signal().store(signal_number);
+  stop_requested().store(true);
+}
 }  // namespace
 
 void install_signal_handlers() {
@@ -404,7 +412,11 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   for (; cycle < max_cycles; ++cycle) {
     if (stop_requested().load()) {
       outcome = "interrupted";
-      detail = "stopped by signal";
+      const int signal_number = stop_signal().load();
+      // As a shell reports a program a signal ended (130 for SIGINT, 143 for SIGTERM); a stop asked
+      // for through the embedding API is no signal and ends normally.
+      if (signal_number > 0) exit_code = 128 + signal_number;
+      detail = signal_number > 0 ? std::string("stopped by signal ") + std::to_string(signal_number) : "stopped on request";
       break;
     }
     state = make_state();

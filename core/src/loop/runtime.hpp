@@ -57,6 +57,8 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
 // Set by SIGINT/SIGTERM (install_signal_handlers) or by anyone who wants the running trial to end
 // cleanly: the loop stops the robot, flushes and writes the summary, and the run exits 0.
 std::atomic<bool>& stop_requested();
+// The signal that asked for the stop (SIGINT, SIGTERM), 0 when none did.
+std::atomic<int>& stop_signal();
 void install_signal_handlers();
 
 // The folder shipped assets are found in: $HAPTEL_ASSET_DIR, else <exe>/../assets (build tree), else
