@@ -180,3 +180,15 @@ TEST(Cli, ReportReadsTheSummary) {
   EXPECT_EQ(haptel("report /nonexistent").code, 2);
   fs::remove_all(out);
 }
+
+TEST(Cli, ReportOfASummaryWithWrongTypesIsAClearErrorAndPrintsNothing) {
+  const fs::path out = scratch("report_types");
+  fs::create_directories(out);
+  std::ofstream(out / "summary.json") << R"({"config_file": "x.yaml", "plugins": [], "seed": "one", "cycles": [1]})";
+  const Result r = haptel("report " + out.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("summary.json: not a haptel trial summary"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("haptel trial report"), std::string::npos) << "half a report was printed: " << r.out;
+  EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
+  fs::remove_all(out);
+}

@@ -1,6 +1,7 @@
 // haptel report DIR: a human-readable report of a trial's summary.json.
 #include <cstdio>
 #include <fstream>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -12,6 +13,56 @@ std::string number_or_dash(const nlohmann::json& j, const char* key, const char*
   char buf[64];
   std::snprintf(buf, sizeof(buf), fmt, j[key].get<double>());
   return buf;
+}
+
+struct Text {
+  std::string text;
+  template <typename... Args>
+  void printf(const char* format, Args... args) {
+    if constexpr (sizeof...(Args) == 0) {
+      text += format;
+    } else {
+      char buf[512];
+      std::snprintf(buf, sizeof(buf), format, args...);
+      text += buf;
+    }
+  }
+};
+
+// The whole report, made before anything is printed: a summary with a field of the wrong type gives a
+// clear error, not half a report.
+std::string report_text(const nlohmann::json& s, const std::string& dir) {
+  Text out;
+  out.printf("haptel trial report: %s\n\n", dir.c_str());
+  out.printf("  config            %s\n", s.value("config_file", "?").c_str());
+  for (const auto& p : s.value("plugins", nlohmann::json::array()))
+    out.printf("  %-17s %s %s\n", p.value("role", "?").c_str(), p.value("name", "?").c_str(), p.value("version", "?").c_str());
+  out.printf("  mode              %s, seed %llu\n", s.value("mode", "?").c_str(), s.value("seed", 0ULL));
+  out.printf("\n  outcome           %s%s\n", s.value("outcome", "?").c_str(),
+              s.value("outcome_detail", "").empty() ? "" : (" (" + s.value("outcome_detail", "") + ")").c_str());
+  out.printf("  completion time   %s s\n", number_or_dash(s, "completion_time_s").c_str());
+  char period_ms[32];
+  std::snprintf(period_ms, sizeof(period_ms), "%.3f", 1e3 * s.value("period_s", 0.0));
+  out.printf("  simulated/robot   %s s in %s s wall, %llu cycles of %s ms\n", number_or_dash(s, "duration_s").c_str(),
+              number_or_dash(s, "wall_s").c_str(), s.value("cycles", 0ULL), period_ms);
+  out.printf("  deadline misses   %llu\n", s.value("deadline_misses", 0ULL));
+  const auto ct = s.value("cycle_time_us", nlohmann::json::object());
+  out.printf("  cycle compute     median %s us, p99 %s us, max %s us\n", number_or_dash(ct, "median", "%.0f").c_str(),
+              number_or_dash(ct, "p99", "%.0f").c_str(), number_or_dash(ct, "max", "%.0f").c_str());
+  out.printf("\n  paper Fig. 9 metrics        estimated   true (simulation)\n");
+  out.printf("  max |tau_k| (N*m)           %-11s %s\n", number_or_dash(s, "max_tau_k_norm", "%.2f").c_str(),
+              number_or_dash(s, "true_max_tau_k_norm", "%.2f").c_str());
+  out.printf("  max |f_w| (N)               %-11s %s\n", number_or_dash(s, "max_f_w_norm", "%.2f").c_str(),
+              number_or_dash(s, "true_max_f_w_norm", "%.2f").c_str());
+  if (s.contains("haptic_frames"))
+    for (const auto& [site, n] : s.at("haptic_frames").items())
+      out.printf("  haptic frames     %s: %llu\n", site.c_str(), n.get<unsigned long long>());
+  if (s.contains("safety_events") && !s.at("safety_events").empty()) {
+    out.printf("\n  safety events:\n");
+    for (const auto& e : s.at("safety_events"))
+      out.printf("    t=%.3f s code %d: %s\n", e.value("t", 0.0), e.value("code", 0), e.value("detail", "").c_str());
+  }
+  return out.text;
 }
 
 void add_report(CLI::App& app) {
@@ -28,35 +79,13 @@ void add_report(CLI::App& app) {
     } catch (const nlohmann::json::exception& e) {
       throw haptel::app::Exit(2, path + ": not valid JSON: " + e.what());
     }
-    std::printf("haptel trial report: %s\n\n", dir->c_str());
-    std::printf("  config            %s\n", s.value("config_file", "?").c_str());
-    for (const auto& p : s["plugins"])
-      std::printf("  %-17s %s %s\n", p.value("role", "?").c_str(), p.value("name", "?").c_str(), p.value("version", "?").c_str());
-    std::printf("  mode              %s, seed %llu\n", s.value("mode", "?").c_str(), s.value("seed", 0ULL));
-    std::printf("\n  outcome           %s%s\n", s.value("outcome", "?").c_str(),
-                s.value("outcome_detail", "").empty() ? "" : (" (" + s.value("outcome_detail", "") + ")").c_str());
-    std::printf("  completion time   %s s\n", number_or_dash(s, "completion_time_s").c_str());
-    char period_ms[32];
-    std::snprintf(period_ms, sizeof(period_ms), "%.3f", 1e3 * s.value("period_s", 0.0));
-    std::printf("  simulated/robot   %s s in %s s wall, %llu cycles of %s ms\n", number_or_dash(s, "duration_s").c_str(),
-                number_or_dash(s, "wall_s").c_str(), s.value("cycles", 0ULL), period_ms);
-    std::printf("  deadline misses   %llu\n", s.value("deadline_misses", 0ULL));
-    const auto& ct = s["cycle_time_us"];
-    std::printf("  cycle compute     median %s us, p99 %s us, max %s us\n", number_or_dash(ct, "median", "%.0f").c_str(),
-                number_or_dash(ct, "p99", "%.0f").c_str(), number_or_dash(ct, "max", "%.0f").c_str());
-    std::printf("\n  paper Fig. 9 metrics        estimated   true (simulation)\n");
-    std::printf("  max |tau_k| (N*m)           %-11s %s\n", number_or_dash(s, "max_tau_k_norm", "%.2f").c_str(),
-                number_or_dash(s, "true_max_tau_k_norm", "%.2f").c_str());
-    std::printf("  max |f_w| (N)               %-11s %s\n", number_or_dash(s, "max_f_w_norm", "%.2f").c_str(),
-                number_or_dash(s, "true_max_f_w_norm", "%.2f").c_str());
-    if (s.contains("haptic_frames"))
-      for (const auto& [site, n] : s["haptic_frames"].items())
-        std::printf("  haptic frames     %s: %llu\n", site.c_str(), n.get<unsigned long long>());
-    if (s.contains("safety_events") && !s["safety_events"].empty()) {
-      std::printf("\n  safety events:\n");
-      for (const auto& e : s["safety_events"])
-        std::printf("    t=%.3f s code %d: %s\n", e.value("t", 0.0), e.value("code", 0), e.value("detail", "").c_str());
+    std::string text;
+    try {
+      text = report_text(s, *dir);
+    } catch (const nlohmann::json::exception& e) {
+      throw haptel::app::Exit(2, path + ": not a haptel trial summary (" + e.what() + ")");
     }
+    std::fputs(text.c_str(), stdout);
   });
 }
 
