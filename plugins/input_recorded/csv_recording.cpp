@@ -69,6 +69,8 @@ class CsvReader {
     bool have_header = false;
     while (std::getline(in, line)) {
       ++line_no_;
+      // Spreadsheet programs start a UTF-8 CSV with a byte-order mark: not part of the first column's name.
+      if (line_no_ == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
       const std::string t = trim(line);
       if (t.empty() || t[0] == '#') continue;
       if (!have_header) {

@@ -66,6 +66,14 @@ TEST(InputRecordingCsv, LoadsColumnsByNameWithCommentsAndNormalisesQuaternions) 
   EXPECT_NEAR(b.q_L_H.w(), std::sqrt(0.5), 1e-15);
 }
 
+TEST(InputRecordingCsv, AByteOrderMarkBeforeTheHeaderIsNotPartOfTheFirstColumn) {
+  const TempFile f("bom.csv", "\xEF\xBB\xBF" + kHeader + "0.0,0.1,0.2,0.3,0,0,0,1,0.5,1,0\n");
+  const auto rec = haptel::recorded::load_csv(f.path(), LoadOptions{});
+  ASSERT_EQ(rec.samples.size(), 1u);
+  EXPECT_EQ(rec.samples[0].t_s, 0.0);
+  EXPECT_EQ(rec.samples[0].g_h, 0.5);
+}
+
 TEST(InputRecordingCsv, GraspFromDirectionVectorsUsesEquationOne) {
   const TempFile f("dirs.csv",
                    "t_s,x_m,y_m,z_m,qx,qy,qz,qw,hi34_x,hi34_y,hi34_z,hd_x,hd_y,hd_z,tracking,clutch\n"
