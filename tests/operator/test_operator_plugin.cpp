@@ -29,7 +29,9 @@ fs::path fresh_dir(const std::string& name) {
 TEST(OperatorPlugin, LinksNothingButTheCAndCxxRuntimes) {
   const auto r = haptel_test::run_command(std::string("objdump -p ") + HAPTEL_OPERATOR_SO + " | grep NEEDED");
   ASSERT_EQ(r.code, 0) << r.out;
-  const std::set<std::string> allowed = {"libstdc++.so.6", "libm.so.6", "libgcc_s.so.1", "libc.so.6"};
+  // The C and C++ runtimes, and a sanitizer build's own runtimes.
+  const std::set<std::string> allowed = {"libstdc++.so.6", "libm.so.6", "libgcc_s.so.1", "libc.so.6",
+                                         "libasan.so.8", "libubsan.so.1", "libtsan.so.2"};
   std::istringstream lines(r.out);
   std::string word, lib;
   int n = 0;

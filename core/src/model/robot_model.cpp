@@ -247,9 +247,16 @@ RobotModel::RobotModel(const ModelSpec& spec) : impl_(std::make_unique<Impl>()) 
                      l->name + "'");
     }
     // A path longer than the model has links has come round to a link it passed: a kinematic loop.
-    if (path_links.size() > all_links.size())
+    if (path_links.size() > all_links.size()) {
+      // The links hold each other round the loop: cut those references, or the model never frees.
+      for (const auto& link : all_links) {
+        link->child_links.clear();
+        link->child_joints.clear();
+        link->parent_joint.reset();
+      }
       fail(path, "link '" + tip + "' is in a kinematic loop (its parents lead back to link '" + l->name +
                      "'), not below base link '" + base + "'");
+    }
     path_links.push_back(l);
   }
   std::reverse(path_links.begin(), path_links.end());

@@ -20,6 +20,14 @@
 #include <stdexcept>
 #include <utility>
 
+#if defined(__SANITIZE_ADDRESS__)
+// Fontconfig (under PLplot's cairo driver) fills a font cache the first time text is laid out and never
+// frees it: the same few hundred blocks however many figures are drawn. LeakSanitizer would fail every
+// sanitized program that draws a figure at exit; only that library is named, so a leak of ours is
+// still reported.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+#endif
+
 namespace haptel::study {
 namespace {
 

@@ -5,5 +5,3 @@ haptel_add_test(test_study_stats SOURCES test_stats.cpp LIBRARIES haptel_study_s
 
 # Fig. 9 and Fig. 10 (core/src/study/figures.cpp): SVG text, PNG pixels against synthetic data.
 haptel_add_test(study_figures_test SOURCES test_figures.cpp LIBRARIES haptel_study_figures ${OpenCV_LIBS})
-target_compile_definitions(study_figures_test PRIVATE
-  HAPTEL_LSAN_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/lsan_plplot.supp")

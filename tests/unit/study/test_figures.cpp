@@ -14,12 +14,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#if defined(HAPTEL_LSAN_SUPPRESSIONS) && defined(__SANITIZE_ADDRESS__)
-// Pango and fontconfig (under PLplot's cairo driver) keep font caches they never free; the file names
-// only those libraries, so a leak of ours is still reported.
-extern "C" const char* __lsan_default_options() { return "suppressions=" HAPTEL_LSAN_SUPPRESSIONS; }
-#endif
-
 namespace haptel::study {
 namespace {
 
