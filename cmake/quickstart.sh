@@ -8,8 +8,10 @@ set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$top"
 jobs="${HAPTEL_JOBS:-$(nproc)}"
-# ccache keys on the compiler command line: relative paths let every clone of the repo share hits.
+# ccache keys on the compiler command line: relative paths let every clone of the repo share hits. The
+# sanitizer builds carry debug info, for which ccache would also key on the build folder: not for us.
 export CCACHE_BASEDIR="$top"
+export CCACHE_NOHASHDIR=1
 
 configure_and_build() {  # $1 = preset name (cmake/presets/<name>.cmake)
   local dir="build/$1"
