@@ -1,4 +1,4 @@
-// Issue 7's end-to-end check: in a --realtime trial, the framed packets the armband_serial plug-in writes
+// End to end: in a --realtime trial, the framed packets the armband_serial plug-in writes
 // to each armband's serial port (real pseudo-terminals) are exactly Eq. 14 applied to the logged w_w
 // (forearm) and w_k (upper arm) at the send times of the haptic schedule (every period_s on a fixed grid,
 // and at once on a silent -> active onset; `haptic_map.hold: latest`), then the all-zero packet at stop.

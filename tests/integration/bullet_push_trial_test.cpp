@@ -1,4 +1,4 @@
-// Issue 4's checks, end to end through the real `haptel run` with the Bullet backend. A scripted 30 N push
+// The Bullet backend's contact checks, end to end through the real `haptel run` with the Bullet backend. A scripted 30 N push
 // on link 3 (the forearm) of the robot holding still gives true contact forces of 30 N on that link and an
 // estimated τ_k that turns on the upper-arm channel only — with the default momentum observer and with
 // the paper's static estimator. Only the observer is also silent before and after the push: the static
@@ -76,7 +76,7 @@ TEST_P(BulletPushTrial, ThirtyNewtonsOnLinkThreeTurnOnTheUpperArmChannelOnly) {
   }
 }
 
-// Issue 4's determinism check through the whole runtime (the ground truth on its worker thread, the log
+// Determinism through the whole runtime (the ground truth on its worker thread, the log
 // writer on its own): the default trial, same seed → the same log.csv byte for byte; another seed (the
 // simulated sensor and current noise) → another log.
 TEST(BulletTrial, TwoRunsWithOneSeedWriteTheSameLogAndAnotherSeedDoesNot) {

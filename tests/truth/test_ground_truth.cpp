@@ -1,4 +1,4 @@
-// Ground truth against hand-placed cases (issue 5): boxes placed by hand next to the UR5's collision
+// Ground truth against hand-placed cases: boxes placed by hand next to the UR5's collision
 // primitives as the URDF gives them (forearm tube, palm box), at known offsets in the link's own frame;
 // then a capsule against a box, whose nearest points and normals are worked out by hand below.
 #include <gtest/gtest.h>

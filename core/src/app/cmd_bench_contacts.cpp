@@ -1,5 +1,5 @@
 // `haptel bench contacts [--n N] [--seed S] [--estimator NAME ...] [--out DIR] [--shard K/N] [--quiet]`
-// and `haptel bench merge DIR... --out DIR`: the contact-accuracy benchmark (issue 5). Thin on purpose:
+// and `haptel bench merge DIR... --out DIR`: the contact-accuracy benchmark. Thin on purpose:
 // the work is in core/src/bench (haptel::bench::run_contact_bench, merge_bench_runs).
 // `bench` is a parent shared with other benchmarks: whoever registers first creates it.
 #include <unistd.h>

@@ -1,4 +1,4 @@
-// `haptel bench contacts`: the contact-accuracy benchmark of issue 5, as a library.
+// `haptel bench contacts`: the contact-accuracy benchmark, as a library.
 //
 // For each episode (episode_plan.hpp) it writes the episode's scene file, creates the simulation
 // backend through the real plug-in loader (plugin::Registry + plugin::BackendInstance: the shipped

@@ -1,4 +1,4 @@
-// The contact benchmark's targets (issue 5: for the momentum observer, at the default noise and model
+// The contact benchmark's targets (for the momentum observer, at the default noise and model
 // mismatch), checked against one run's figures. Where a target is missed, the check says by how much
 // and why, from counts of the same run: the share of the misses whose true joint torque never reached
 // the estimator's isolation thresholds (contacts a joint-torque estimator at those thresholds cannot

@@ -1,4 +1,4 @@
-// Randomised, seeded episodes of the contact benchmark (`haptel bench contacts`, issue 5).
+// Randomised, seeded episodes of the contact benchmark (`haptel bench contacts`).
 //
 // An episode is planned completely before it runs, from (seed, index) alone, so any shard of a sweep
 // plans exactly the episodes one whole run would:

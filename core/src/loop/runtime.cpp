@@ -22,7 +22,7 @@
 #include "model/robot_model.hpp"
 #include "plugin/instances.hpp"
 #include "plugin/loader.hpp"
-#include "truth/ground_truth.hpp"  // ground truth (issue 5): logged beside the estimates, never fed to them
+#include "truth/ground_truth.hpp"  // logged beside the estimates, never fed to them
 #include "stages/stage_config.hpp"
 
 namespace haptel::loop {
@@ -151,7 +151,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   const std::string assets = asset_dir();
   try {
     const std::string path = options.config_path.empty() ? default_config_path() : options.config_path;
-    // The pipeline's keys, then the ground truth's (truth.*, issue 5).
+    // The pipeline's keys, then the ground truth's (truth.*).
     std::vector<config::SchemaEntry> schema(stages::stage_schema().begin(), stages::stage_schema().end());
     schema.insert(schema.end(), truth::truth_schema().begin(), truth::truth_schema().end());
     cfg = config::load_trial_config(path, options.overrides, assets, schema);
@@ -214,7 +214,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   plugin::Registry registry;
   std::unique_ptr<model::RobotModel> model;
   std::unique_ptr<stages::Pipeline> pipeline;
-  std::unique_ptr<truth::GroundTruth> ground_truth;  // issue 5; null when truth.enabled is false
+  std::unique_ptr<truth::GroundTruth> ground_truth;  // null when truth.enabled is false
   // Two log rows: the loop fills one while the ground-truth worker finishes the previous cycle's. Declared
   // before the worker, which may hold a pointer to one of them until it is destroyed.
   std::array<log::LogRow, 2> rows;
@@ -241,7 +241,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
 
     model = std::make_unique<model::RobotModel>(stages::model_spec_from_config(values, cfg.urdf_path));
     pipeline = std::make_unique<stages::Pipeline>(values, *model);
-    // ---- ground truth (issue 5): FCL contacts of the measured q against the scene file ----
+    // ---- ground truth: FCL contacts of the measured q against the scene file ----
     if (values.boolean("truth.enabled")) {
       try {
         ground_truth = std::make_unique<truth::GroundTruth>(*model, cfg.urdf_path, cfg.scene_path, values);
@@ -273,7 +273,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
       }
     }
     backend->configure(info);
-    if (ground_truth) ground_truth->set_forces_known(backend->has_true_contacts());  // issue 5: sim forces
+    if (ground_truth) ground_truth->set_forces_known(backend->has_true_contacts());  // the simulation knows the true forces
     if (info.n_joints != static_cast<uint32_t>(model::kJoints))
       throw plugin::PluginError(HAPTEL_E_CONFIG, "backend '" + backend->info().name() + "' has " +
                                                      std::to_string(info.n_joints) + " joints, the model " +
@@ -359,7 +359,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
   haptel_robot_state state = make_state();
   haptel_hand_sample hand{};
   stages::CycleResult result;
-  std::vector<haptel_true_contact> true_contacts(kMaxTrueContacts);  // issue 5: the backend's, preallocated
+  std::vector<haptel_true_contact> true_contacts(kMaxTrueContacts);  // the backend's, preallocated
   // A cycle whose log row waits for its ground truth: it is finished (logged, observed) once the next
   // read_state() has returned, or after the loop.
   struct Unfinished {
@@ -467,7 +467,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     row.clear();
     result = {};
     pipeline->cycle(state, hand, period_s, result, row);
-    // ---- ground truth (issue 5): the backend's true contacts of this state, taken before the command ----
+    // ---- ground truth: the backend's true contacts of this state, taken before the command ----
     const uint32_t n_true = (truth_worker || operator_view) && backend->has_true_contacts()
                                 ? backend->true_contacts(true_contacts.data(), static_cast<uint32_t>(true_contacts.size()))
                                 : 0;
@@ -524,7 +524,7 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     }
     if (has_task && backend->task_state(task) == HAPTEL_OK && task.has_task) {
       task_known = true;
-      target_p_B = Eigen::Map<const Eigen::Vector3d>(task.object_p_B);  // issue 5: for the next cycle's truth
+      target_p_B = Eigen::Map<const Eigen::Vector3d>(task.object_p_B);  // for the next cycle's truth
       if (task.object_held && task.object_height_m >= success_height) {
         if (held_since < 0) held_since = t_s;
         if (t_s - held_since >= success_hold && outcome != "success") {

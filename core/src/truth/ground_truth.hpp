@@ -1,4 +1,4 @@
-// Ground truth of the robot's contacts, backend-independent (issue 5): it works from the measured joint
+// Ground truth of the robot's contacts, backend-independent: it works from the measured joint
 // positions q and the scene description alone, so it runs the same beside the real robot (a measured
 // table layout) as beside the simulation; in simulation it also takes the backend's true contact forces.
 //
