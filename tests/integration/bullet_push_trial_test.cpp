@@ -1,4 +1,4 @@
-// The Bullet backend's contact checks, end to end through the real `haptel run` with the Bullet backend. A scripted 30 N push
+// End to end through the real `haptel run` with the Bullet backend. A scripted 30 N push
 // on link 3 (the forearm) of the robot holding still gives true contact forces of 30 N on that link and an
 // estimated τ_k that turns on the upper-arm channel only — with the default momentum observer and with
 // the paper's static estimator. Only the observer is also silent before and after the push: the static
