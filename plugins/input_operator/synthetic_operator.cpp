@@ -23,6 +23,20 @@ namespace op = haptel::op;
 
 constexpr haptel_param_spec kParams[] = {
     {"subject_seed", HAPTEL_PARAM_INT, "", "1", "draws the person (subject.hpp): the same seed is the same person in every condition"},
+    // The population each person is drawn from: mean, SD, lowest, highest of a clipped normal.
+    {"population_touch_reaction_s", HAPTEL_PARAM_NUMBER_LIST, "s", "0.21,0.035,0.15,0.30",
+     "reaction to a vibrotactile cue: simple RT 150-200 ms, longer when naming 1 of 8 motors (Hick-Hyman)"},
+    {"population_visual_delay_s", HAPTEL_PARAM_NUMBER_LIST, "s", "0.15,0.025,0.10,0.20",
+     "camera-to-screen latency of a video pipeline: 100-200 ms"},
+    {"population_visual_reaction_s", HAPTEL_PARAM_NUMBER_LIST, "s", "0.22,0.025,0.18,0.30", "simple visual reaction time: 200-250 ms"},
+    {"population_peak_speed_m_s", HAPTEL_PARAM_NUMBER_LIST, "m/s", "0.07,0.015,0.04,0.12",
+     "peak hand speed of a sub-movement among obstacles (ours: careful; the paper's trials took 105 +- 60 s; 15-30 % spread)"},
+    {"population_caution", HAPTEL_PARAM_NUMBER_LIST, "", "0.5,0.15,0.1,0.9", "how far a contact makes the person back off and slow (ours)"},
+    {"population_tremor_m", HAPTEL_PARAM_NUMBER_LIST, "m", "0.0006,0.0002,0.0002,0.0012", "physiological tremor amplitude, 8-12 Hz: sub-millimetre"},
+    {"population_detection_threshold", HAPTEL_PARAM_NUMBER_LIST, "", "0.06,0.02,0.02,0.12",
+     "lowest motor intensity felt on the arm, of full scale: a few to ~10 % for eccentric-mass motors"},
+    {"population_prior_error_m", HAPTEL_PARAM_NUMBER_LIST, "m", "0.02,0.008,0.005,0.04",
+     "how far off the person's idea of the target's location is from the rendering (ours)"},
     {"route_B", HAPTEL_PARAM_STRING, "m", "",
      "the route past the obstacles the participant had in mind before the trial: palm waypoints x,y,z;x,y,z in B (ours, per scene)"},
     {"target_guess_B", HAPTEL_PARAM_STRING, "m", "",
@@ -35,7 +49,7 @@ constexpr haptel_param_spec kParams[] = {
     {"g_closed_rad", HAPTEL_PARAM_NUMBER, "rad", "2.513", "grasp angle of the closed hand, Eq. 1 (0.8 pi)"},
     {"grasp_centre_E", HAPTEL_PARAM_NUMBER_LIST, "m", "0.06,0,0.14",
      "where the ball sits in the closing SoftHand, in E: the point the person steers onto the ball (ours: the default trial's successful grasp)"},
-    {"start_L", HAPTEL_PARAM_NUMBER_LIST, "m", "0,0,0.25", "the hand's start above the tracker, L"},
+    {"start_L", HAPTEL_PARAM_NUMBER_LIST, "m", "0,0,0.25", "the hand's start above the tracker, L (ours: low in its comfortable volume)"},
     {"leap_centre_L", HAPTEL_PARAM_NUMBER_LIST, "m", "0,0,0.30", "centre of the tracker's comfortable volume (Leap: 0.2-0.5 m above the device)"},
     {"leap_half_size_m", HAPTEL_PARAM_NUMBER, "m", "0.15", "half the side of that volume (~0.3 m box): strokes end at its wall, then re-clutch"},
     {"discrimination", HAPTEL_PARAM_NUMBER, "", "0.92", "share of felt motors named right (paper Sec. IV-B: 92 %); the rest spread evenly"},
@@ -43,7 +57,7 @@ constexpr haptel_param_spec kParams[] = {
      "8x8 confusion matrix, row-major (rows: motor that vibrated, forearm 1-4 then upper arm 1-4; columns: motor named), e.g. from `haptel haptics discrimination`; overrides discrimination"},
     {"motor_directions_E", HAPTEL_PARAM_STRING, "", "+x,-x,+y,-y", "the direction of E each motor stands for as worn (haptic_map's *_motors)"},
     {"vision_noise_m", HAPTEL_PARAM_NUMBER, "m", "0.005", "error of positions read off the screen (ours: a few mm)"},
-    {"camera_rate_hz", HAPTEL_PARAM_NUMBER, "Hz", "30", "the wrist camera's frame rate"},
+    {"camera_rate_hz", HAPTEL_PARAM_NUMBER, "Hz", "30", "the wrist camera's frame rate (ours: a USB camera's 30 Hz)"},
     {"camera_fov_deg", HAPTEL_PARAM_NUMBER, "deg", "70", "the camera's field of view (backends/bullet wrist camera: 70)"},
     {"camera_E", HAPTEL_PARAM_NUMBER_LIST, "m", "-0.06,0,-0.06",
      "the camera's position in E; it looks along +z_E, the hand in front (paper Fig. 8a: behind the hand)"},
@@ -61,6 +75,28 @@ Eigen::Vector3d vec3(const haptel::sdk::Params& p, const char* key) {
   const auto v = p.numbers(key);
   if (v.size() != 3) throw ConfigError(std::string(key) + ": expected x,y,z, got '" + p.string(key) + "'");
   return {v[0], v[1], v[2]};
+}
+
+op::Trait trait(const haptel::sdk::Params& p, const char* key) {
+  const auto v = p.numbers(key);
+  if (v.size() != 4 || !(v[1] >= 0) || !(v[2] <= v[0] && v[0] <= v[3]))
+    throw ConfigError(std::string(key) + ": expected mean,sd,lowest,highest with sd >= 0 and lowest <= mean <= highest, got '" +
+                      p.string(key) + "'");
+  return {v[0], v[1], v[2], v[3]};
+}
+
+op::Population population(const haptel::sdk::Params& p) {
+  op::Population pop;
+  pop.touch_reaction_s = trait(p, "population_touch_reaction_s");
+  pop.visual_delay_s = trait(p, "population_visual_delay_s");
+  pop.visual_reaction_s = trait(p, "population_visual_reaction_s");
+  pop.peak_speed_m_s = trait(p, "population_peak_speed_m_s");
+  pop.caution = trait(p, "population_caution");
+  pop.tremor_m = trait(p, "population_tremor_m");
+  pop.detection_threshold = trait(p, "population_detection_threshold");
+  pop.prior_error_m = trait(p, "population_prior_error_m");
+  if (!(pop.peak_speed_m_s.lo > 0)) throw ConfigError("population_peak_speed_m_s: the lowest speed must be above 0");
+  return pop;
 }
 
 std::vector<Eigen::Vector3d> points(const std::string& key, const std::string& text) {
@@ -111,7 +147,7 @@ op::Confusion confusion_from(const haptel::sdk::Params& p) {
 class SyntheticOperator final : public haptel::sdk::InputDevice {
  public:
   SyntheticOperator(const haptel::sdk::Host& host, const haptel::sdk::Params& p)
-      : host_(host), subject_(op::draw_subject(static_cast<uint64_t>(p.integer("subject_seed")), op::Population{})) {
+      : host_(host), subject_(op::draw_subject(static_cast<uint64_t>(p.integer("subject_seed")), population(p))) {
     op::TaskPlan plan;
     plan.route_B = points("route_B", p.string("route_B"));
     if (!p.string("target_guess_B").empty()) {
