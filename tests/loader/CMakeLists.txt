@@ -1,7 +1,8 @@
 # Loader tests against real shared libraries, one deliberately broken fixture per refusal reason
 # (gz-plugin's BadPlugin idea). Fixtures live outside the plug-in folder so only the tests see them...
 set(fixture_dir ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
-set(fixtures good bad_abi_major bad_struct_size no_entry factory_fails throws_in_create missing_required_fn)
+set(fixtures good bad_abi_major bad_struct_size no_entry factory_fails throws_in_create missing_required_fn
+  abi_1_0_input)
 foreach(f IN LISTS fixtures)
   add_library(fixture_${f} MODULE ${f}.cpp)
   target_link_libraries(fixture_${f} PRIVATE haptel::sdk)

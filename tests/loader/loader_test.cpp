@@ -144,6 +144,26 @@ TEST(Instances, AFailedActivateSaysThePluginsReason) {
   }
 }
 
+TEST(Instances, AnAbi10InputLoadsAndIsNeverCalledPastItsTable) {
+  plugin::PluginInfo info;
+  std::string reason;
+  ASSERT_TRUE(plugin::load_plugin_file(HAPTEL_FIXTURE_abi_1_0_input, info, reason)) << reason;
+  EXPECT_EQ(info.descriptor->abi_minor, 0);
+  const haptel_host host = test_host();
+  plugin::InputInstance in(info, &host, params({}));
+  EXPECT_FALSE(in.feels());
+  EXPECT_FALSE(in.sees());
+  haptel_haptic_frame frame{};
+  frame.struct_size = sizeof frame;
+  haptel_operator_view view{};
+  view.struct_size = sizeof view;
+  in.feel(frame);  // the fixture traps if these reach its 1.1 slots
+  in.see(view);
+  haptel_hand_sample s{};
+  s.struct_size = sizeof s;
+  EXPECT_EQ(in.sample(0, s), HAPTEL_OK);
+}
+
 TEST(Instances, ParametersReachThePlugin) {
   plugin::PluginInfo info;
   std::string reason;
