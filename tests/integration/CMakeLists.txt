@@ -12,3 +12,8 @@ target_compile_definitions(armband_trial_test PRIVATE HAPTEL_EXE="$<TARGET_FILE:
 haptel_add_test(bullet_push_trial_test SOURCES bullet_push_trial_test.cpp LIBRARIES haptel_test_support)
 add_dependencies(bullet_push_trial_test haptel bullet_backend haptic_virtual haptel_input_recorded)
 target_compile_definitions(bullet_push_trial_test PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>" HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+haptel_add_test(golden_log_test SOURCES golden_log_test.cpp LIBRARIES haptel_test_support)
+add_dependencies(golden_log_test haptel fake_backend bullet_backend haptic_virtual haptel_input_recorded
+  haptel_input_operator)
+target_compile_definitions(golden_log_test PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>" HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
