@@ -26,3 +26,4 @@ target_compile_definitions(haptic_lane_test PRIVATE HAPTEL_LOOP_FIXTURE_DIR="${l
 haptel_add_test(truth_worker_test SOURCES truth_worker_test.cpp LIBRARIES haptel_loop)
 target_compile_definitions(truth_worker_test PRIVATE
   HAPTEL_UR5_URDF="${PROJECT_SOURCE_DIR}/assets/urdf/ur5.urdf" HAPTEL_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+haptel_add_test(test_trial_parts SOURCES test_trial_parts.cpp LIBRARIES haptel_loop)

@@ -1,5 +1,5 @@
 // `haptel bench cycle [--cycles N] [--urdf FILE] [--json]`: times one whole control cycle against the
-// paper's per-cycle KDL LMA solve. Thin on purpose: the work is haptel::stages::run_bench_cycle.
+// paper's per-cycle KDL LMA solve. Thin on purpose: the work is haptel::bench::run_bench_cycle.
 // `bench` is a parent shared with other benchmarks (sim, contacts, merge): whoever registers first
 // creates it.
 #include <iostream>
@@ -9,13 +9,13 @@
 #include "alloc_counter.hpp"
 #include "commands.hpp"
 #include "loop/runtime.hpp"
-#include "stages/bench_cycle.hpp"
+#include "bench/cycle_bench.hpp"
 
 namespace {
 
 void add_bench_cycle(CLI::App& app) {
   struct Args {
-    haptel::stages::BenchCycleOptions options;
+    haptel::bench::BenchCycleOptions options;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -29,8 +29,8 @@ void add_bench_cycle(CLI::App& app) {
     args->options.heap_allocations = &haptel::app::heap_allocation_count;
     if (args->options.urdf_path.empty()) args->options.urdf_path = haptel::loop::asset_dir() + "/urdf/ur5.urdf";
     try {
-      const auto result = haptel::stages::run_bench_cycle(args->options);
-      haptel::stages::print_bench_cycle(result, args->json, std::cout);
+      const auto result = haptel::bench::run_bench_cycle(args->options);
+      haptel::bench::print_bench_cycle(result, args->json, std::cout);
     } catch (const std::exception& e) {
       throw haptel::app::Exit(2, std::string("bench cycle: ") + e.what());
     }

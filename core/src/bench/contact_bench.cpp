@@ -22,8 +22,8 @@
 #include "calib/calibrate.hpp"
 #include "calib/calibrate_trial.hpp"
 #include "config/trial_config.hpp"
-#include "log/log_row.hpp"
 #include "model/robot_model.hpp"
+#include "plugin/host_services.hpp"
 #include "plugin/instances.hpp"
 #include "plugin/loader.hpp"
 #include "stages/pipeline.hpp"
@@ -122,40 +122,17 @@ int called_motor(const Eigen::Vector3d& d_E, const stages::MotorAxes& axes) {
   return best;
 }
 
-double norm3(const log::LogRow& row, int offset) {
-  return std::sqrt(row[offset] * row[offset] + row[offset + 1] * row[offset + 1] + row[offset + 2] * row[offset + 2]);
-}
+// |f| of a wrench, summed in the order the figures were always computed in.
+double force_norm(const Vector6& w) { return std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]); }
 
-// Host services for one backend instance: plug-in messages are kept (warnings counted), not printed:
-// a thousand episodes would drown the terminal.
-struct HostContext {
-  std::string last_warning;
-  int warnings = 0;
-};
-
-extern "C" void bench_host_log(void* ctx, int32_t level, const char*, const char* message) {
-  auto* h = static_cast<HostContext*>(ctx);
-  if (level >= HAPTEL_LOG_WARN) {
-    ++h->warnings;
-    h->last_warning = message ? message : "";
-  }
-}
-extern "C" int64_t bench_host_now(void*) { return 0; }
-
-// The host a benchmark's backend instance gets: quiet logging into `ctx`, no output folder, stepped as
-// fast as it goes. `urdf` and `scene` must outlive the instance (the host keeps their c_str()).
-haptel_host bench_host(HostContext& ctx, const std::string& urdf, const std::string& scene, uint64_t seed) {
-  haptel_host host{};
-  host.struct_size = sizeof host;
-  host.ctx = &ctx;
-  host.log = bench_host_log;
-  host.now_ns = bench_host_now;
-  host.urdf_path = urdf.c_str();
-  host.scene_path = scene.c_str();
-  host.out_dir = "";
-  host.seed = seed;
-  host.realtime = 0;
-  return host;
+// The host a benchmark's backend instance gets: plug-in messages are not printed (a thousand episodes
+// would drown the terminal), no output folder, stepped as fast as it goes.
+std::unique_ptr<plugin::HostServices> bench_host(const std::string& urdf, const std::string& scene, uint64_t seed) {
+  plugin::HostSettings settings;
+  settings.urdf_path = urdf;
+  settings.scene_path = scene;
+  settings.seed = seed;
+  return std::make_unique<plugin::HostServices>(std::move(settings));
 }
 
 struct Shared {
@@ -268,10 +245,9 @@ class Worker {
     truth::GroundTruth truth(model_, robot_shapes_, truth::scene_shapes_from_file(scene_path), truth_config_);
     truth.set_forces_known(true);
 
-    HostContext host_ctx;
-    const haptel_host host = bench_host(host_ctx, s_.urdf, scene_path, plan.backend_seed());
+    const auto host = bench_host(s_.urdf, scene_path, plan.backend_seed());
     plugin::ParamSet params(s_.backend_kv);
-    plugin::BackendInstance backend(s_.backend, &host, params);
+    plugin::BackendInstance backend(s_.backend, host->host(), params);
     haptel_backend_info info{};
     backend.configure(info);
     if (info.n_joints != 6) throw BenchError("backend '" + s_.opt.backend + "' reports " + std::to_string(info.n_joints) + " joints");
@@ -284,7 +260,7 @@ class Worker {
                        std::to_string(s_.opt.planner.period_s) + " s");
 
     std::vector<std::unique_ptr<stages::Pipeline>> pipelines;
-    for (const auto& v : values_) pipelines.push_back(std::make_unique<stages::Pipeline>(v, model_));
+    for (const auto& v : values_) pipelines.push_back(stages::make_pipeline(v, model_));
     const auto n_cycles = static_cast<int>(std::llround(plan.duration_s / dt));
     std::vector<TruthCycle> truth_series;
     truth_series.reserve(static_cast<std::size_t>(n_cycles));
@@ -296,7 +272,6 @@ class Worker {
     hand.tracking_valid = 0;  // no operator: the pipelines hold, the plan drives the arm
     std::array<haptel_true_contact, 128> contacts{};
     stages::CycleResult result;
-    log::LogRow row;
     bool stopped = false;
     std::string stop_detail;
     const bool tracing = index == s_.opt.trace_episode && !s_.opt.trace_path.empty();
@@ -328,14 +303,13 @@ class Worker {
       truth_series.push_back(truth_cycle(plan, truth, contacts.data(), nc, q, t));
 
       for (std::size_t e = 0; e < pipelines.size(); ++e) {
-        row.clear();
-        pipelines[e]->cycle(state, hand, dt, result, row);
+        result = pipelines[e]->cycle(state, hand, dt);
         EstimatorCycle ec;
         ec.arm_on = result.haptics.upper_arm_active;
         ec.hand_on = result.haptics.forearm_active;
-        ec.f_arm = static_cast<float>(norm3(row, log::col::wk));
-        ec.f_hand = static_cast<float>(norm3(row, log::col::ww));
-        ec.iso = static_cast<int>(row[log::col::iso]);
+        ec.f_arm = static_cast<float>(force_norm(result.estimate.w_k_E));
+        ec.f_hand = static_cast<float>(force_norm(result.estimate.w_w_E));
+        ec.iso = result.estimate.isolation;
         ec.motors_arm = strongest(result.haptics.upper_arm);
         ec.motors_hand = strongest(result.haptics.forearm);
         est[e].push_back(ec);
@@ -502,11 +476,10 @@ std::vector<std::pair<std::string, std::string>> sweep_calibration(const Contact
   const model::RobotModel model(stages::model_spec_from_config(defaults, o.urdf_path));
   truth::GroundTruth truth(model, truth::robot_shapes_from_urdf(o.urdf_path, model.link_names()), truth::scene_shapes_from_file(""),
                            truth::read_truth_config(truth::default_truth_values()));
-  HostContext host_ctx;
   const std::string bare_table;  // the default scene: the table alone
-  const haptel_host host = bench_host(host_ctx, o.urdf_path, bare_table, o.seed ^ 0x63616c6962ULL);  // "calib": no episode's seed
+  const auto host = bench_host(o.urdf_path, bare_table, o.seed ^ 0x63616c6962ULL);  // "calib": no episode's seed
   plugin::ParamSet params(kv);
-  plugin::BackendInstance backend(info, &host, params);
+  plugin::BackendInstance backend(info, host->host(), params);
   haptel_backend_info binfo{};
   backend.configure(binfo);
   backend.activate();

@@ -14,6 +14,7 @@
 #include "log/machine.hpp"
 #include "loop/runtime.hpp"
 #include "model/robot_model.hpp"
+#include "plugin/host_services.hpp"
 #include "plugin/instances.hpp"
 #include "plugin/loader.hpp"
 
@@ -23,20 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-struct LogCapture {
-  std::vector<std::string> lines;
-  std::string profile;
-};
-
-extern "C" void sim_bench_log(void* ctx, int32_t /*level*/, const char* /*plugin*/, const char* message) {
-  auto* c = static_cast<LogCapture*>(ctx);
-  if (message == nullptr) return;
-  c->lines.emplace_back(message);
-  if (std::string(message).rfind("profile:", 0) == 0) c->profile = message;
-}
-
-extern "C" int64_t sim_bench_now(void*) { return 0; }
 
 // A scene by path, or by name as the scenes folder lists it ("soft_target_a" = scenes/soft_target_a.yaml).
 std::string resolve(const std::string& path, const std::string& assets) {
@@ -174,19 +161,18 @@ SimBenchResult backend_mode(const SimBenchOptions& o, const std::string& scene, 
   // Trials back to back, as an experiment runs them: a protective stop ends a trial and a fresh world
   // starts the next. Building a world is setup and not timed.
   while (target_cycles < 0 || r.cycles < target_cycles) {
-    LogCapture log;
-    haptel_host host{};
-    host.struct_size = sizeof host;
-    host.ctx = &log;
-    host.log = sim_bench_log;
-    host.now_ns = sim_bench_now;
-    host.urdf_path = urdf.c_str();
-    host.scene_path = scene.c_str();
-    host.out_dir = out_dir.c_str();
-    host.seed = o.seed + static_cast<uint64_t>(r.trials);
-    host.realtime = 0;
+    std::string profile;  // the backend's own timing, which it logs as "profile: ..." on deactivate
+    plugin::HostSettings settings;
+    settings.urdf_path = urdf;
+    settings.scene_path = scene;
+    settings.out_dir = out_dir;
+    settings.seed = o.seed + static_cast<uint64_t>(r.trials);
+    settings.on_message = [&profile](int32_t, const std::string&, const std::string& message) {
+      if (message.rfind("profile:", 0) == 0) profile = message;
+    };
+    const plugin::HostServices host(std::move(settings));
     {
-      plugin::BackendInstance backend(info, &host, params);
+      plugin::BackendInstance backend(info, host.host(), params);
       haptel_backend_info binfo{};
       binfo.struct_size = sizeof binfo;
       backend.configure(binfo);
@@ -230,7 +216,7 @@ SimBenchResult backend_mode(const SimBenchOptions& o, const std::string& scene, 
     }
     SimBenchResult part;
     part.mode = r.mode;
-    if (!log.profile.empty() && parse_backend_profile(log.profile, part)) {
+    if (!profile.empty() && parse_backend_profile(profile, part)) {
       r.backend_profile = part.backend_profile;
       r.physics_steps += part.physics_steps;
       r.physics_s += part.physics_s;

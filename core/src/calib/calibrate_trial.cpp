@@ -5,27 +5,19 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <set>
 
 #include "config/trial_config.hpp"
-#include "stages/pipeline.hpp"
+#include "plugin/host_services.hpp"
+#include "plugin/instances.hpp"
+#include "plugin/loader.hpp"
 #include "stages/stage_config.hpp"
 #include "truth/ground_truth.hpp"
 
 namespace haptel::calib {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-extern "C" void calib_host_log(void*, int32_t level, const char* plugin, const char* message) {
-  if (level < HAPTEL_LOG_WARN) return;
-  std::fprintf(stderr, "[%s] %s: %s\n", level >= HAPTEL_LOG_ERROR ? "error" : "warn", plugin ? plugin : "?",
-               message ? message : "");
-}
-extern "C" int64_t calib_host_now(void*) { return 0; }
-
-}  // namespace
 
 CalibrationResult calibrate_trial_backend(const std::string& config_path, const std::vector<std::string>& overrides,
                                           const std::string& asset_dir, const CalibrationOptions& options,
@@ -36,23 +28,21 @@ CalibrationResult calibrate_trial_backend(const std::string& config_path, const 
   const model::RobotModel model(stages::model_spec_from_config(cfg.values, cfg.urdf_path));
   truth::GroundTruth truth(model, cfg.urdf_path, cfg.scene_path, cfg.values);
 
-  haptel_host host{};
-  host.struct_size = sizeof host;
-  host.log = calib_host_log;
-  host.now_ns = calib_host_now;
-  host.urdf_path = cfg.urdf_path.c_str();
-  host.scene_path = cfg.scene_path.c_str();
-  host.out_dir = "";
-  host.seed = static_cast<uint64_t>(cfg.values.integer("run.seed"));
-  host.realtime = 0;  // a real robot keeps its own clock; a simulation may run as fast as it can
-  const std::string config_dir = fs::absolute(cfg.file).parent_path().string();
-  host.config_dir = config_dir.c_str();
-  host.asset_dir = cfg.asset_dir.c_str();
+  plugin::HostSettings settings;
+  settings.urdf_path = cfg.urdf_path;
+  settings.scene_path = cfg.scene_path;
+  settings.config_dir = fs::absolute(cfg.file).parent_path().string();
+  settings.asset_dir = cfg.asset_dir;
+  settings.seed = static_cast<uint64_t>(cfg.values.integer("run.seed"));
+  settings.realtime = false;  // a real robot keeps its own clock; a simulation may run as fast as it can
+  settings.print_to = &std::cerr;
+  settings.print_level = HAPTEL_LOG_WARN;
+  const plugin::HostServices host(std::move(settings));
 
   plugin::Registry registry;
   const auto resolved = plugin::resolve_plugin(registry, cfg.file, cfg.backend, HAPTEL_KIND_BACKEND);
   backend_name = resolved.info->name();
-  plugin::BackendInstance backend(*resolved.info, &host, resolved.params);
+  plugin::BackendInstance backend(*resolved.info, host.host(), resolved.params);
   haptel_backend_info info{};
   backend.configure(info);
   if (info.n_joints != 6) throw CalibrationError("backend '" + backend_name + "' has " + std::to_string(info.n_joints) + " joints, not 6");

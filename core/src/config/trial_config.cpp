@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -145,6 +146,16 @@ void apply_override(YAML::Node root, const std::string& assignment) {
   parent[parts.back()] = value;
 }
 
+void check_allowed(const std::string& file, const YAML::Node& node, const std::string& path, const SchemaEntry& entry,
+                   const std::string& value) {
+  const std::vector<std::string> allowed = allowed_values(entry);
+  if (allowed.empty() || std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return;
+  std::string list;
+  for (std::size_t i = 0; i < allowed.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + allowed[i];
+  fail(file, node, path, "expected " + list + ", got '" + value + "'");
+}
+
 void collect_schema_values(const std::string& file, const YAML::Node& node, const std::string& prefix,
                            const std::vector<SchemaEntry>& schema, Values& values) {
   for (const auto& kv : node) {
@@ -165,6 +176,7 @@ void collect_schema_values(const std::string& file, const YAML::Node& node, cons
       } catch (const std::invalid_argument& e) {
         fail(file, kv.second, path, e.what());
       }
+      check_allowed(file, kv.second, path, *entry, values.string(path));
     } else if (is_prefix) {
       if (!kv.second.IsMap()) fail(file, kv.second, path, "expected a map of settings");
       collect_schema_values(file, kv.second, path, schema, values);
@@ -175,6 +187,15 @@ void collect_schema_values(const std::string& file, const YAML::Node& node, cons
 }
 
 }  // namespace
+
+std::vector<std::string> allowed_values(const SchemaEntry& entry) {
+  std::vector<std::string> out;
+  if (entry.allowed == nullptr) return out;
+  std::stringstream ss(entry.allowed);
+  std::string item;
+  while (std::getline(ss, item, '|')) out.push_back(item);
+  return out;
+}
 
 const char* type_name(int32_t type) {
   switch (type) {

@@ -14,8 +14,19 @@
 
 namespace haptel::config {
 
-// Schema entries reuse the plug-in ABI's spec: key = dotted path.
-using SchemaEntry = haptel_param_spec;
+// One key of a schema table: the fields of a plug-in parameter's spec (abi.h), key = dotted path, and for
+// enum-like strings the values it accepts.
+struct SchemaEntry {
+  const char* key;
+  int32_t type;               // haptel_param_type
+  const char* unit;
+  const char* default_value;  // nullptr: required
+  const char* doc;
+  const char* allowed = nullptr;  // "fast|realtime": the only values accepted; nullptr: any of the type
+};
+
+// The values of an `allowed` list, in order ("a|b" -> {"a", "b"}); empty when there is none.
+std::vector<std::string> allowed_values(const SchemaEntry& entry);
 
 // A configuration problem, already formatted "file:line: key: what was expected".
 struct ConfigError : std::runtime_error {

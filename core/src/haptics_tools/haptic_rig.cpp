@@ -11,41 +11,15 @@
 
 #include "config/trial_config.hpp"
 #include "loop/runtime.hpp"
+#include "plugin/host_services.hpp"
 #include "plugin/instances.hpp"
 #include "plugin/loader.hpp"
-#include "stages/pipeline.hpp"
+#include "stages/stage_config.hpp"
 
 namespace haptel::haptics_tools {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-struct HostContext {
-  Clock::time_point t0 = Clock::now();
-  std::ostream* log = nullptr;
-  std::mutex mutex;
-};
-
-extern "C" void rig_log(void* ctx, int32_t level, const char* plugin, const char* message) {
-  auto* host = static_cast<HostContext*>(ctx);
-  static const char* names[] = {"debug", "info", "warn", "error"};
-  std::lock_guard lock(host->mutex);
-  if (host->log)
-    *host->log << "[" << names[level < 0 || level > 3 ? 3 : level] << "] " << (plugin ? plugin : "?") << ": "
-               << (message ? message : "") << std::endl;
-}
-
-extern "C" int64_t rig_now(void* ctx) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - static_cast<HostContext*>(ctx)->t0)
-      .count();
-}
-
-}  // namespace
-
 struct PluginRig::Impl {
-  HostContext host_ctx;
-  haptel_host host{};
+  std::unique_ptr<plugin::HostServices> host;  // before the devices, which use it until destroyed
   config::TrialConfig cfg;
   std::string out_dir;
   plugin::Registry registry;
@@ -69,21 +43,19 @@ std::unique_ptr<PluginRig> PluginRig::open(const RigOptions& options, std::ostre
     std::filesystem::create_directories(options.out_dir);
     impl->out_dir = std::filesystem::absolute(options.out_dir).string();
   }
-  impl->host_ctx.log = &log;
-  auto& h = impl->host;
-  h.struct_size = sizeof h;
-  h.ctx = &impl->host_ctx;
-  h.log = rig_log;
-  h.now_ns = rig_now;
-  h.urdf_path = impl->cfg.urdf_path.c_str();
-  h.scene_path = impl->cfg.scene_path.c_str();
-  h.out_dir = impl->out_dir.c_str();
-  h.seed = static_cast<uint64_t>(impl->cfg.values.integer("run.seed"));
-  h.realtime = 1;  // a person feels these frames: wall-clock pacing
+  plugin::HostSettings settings;
+  settings.urdf_path = impl->cfg.urdf_path;
+  settings.scene_path = impl->cfg.scene_path;
+  settings.out_dir = impl->out_dir;
+  settings.seed = static_cast<uint64_t>(impl->cfg.values.integer("run.seed"));
+  settings.realtime = true;  // a person feels these frames: wall-clock pacing
+  settings.wall_clock = true;
+  settings.print_to = &log;
+  impl->host = std::make_unique<plugin::HostServices>(std::move(settings));
 
   for (const auto& block : impl->cfg.haptics) {
     auto resolved = plugin::resolve_plugin(impl->registry, impl->cfg.file, block, HAPTEL_KIND_HAPTIC);
-    impl->devices.push_back(std::make_unique<plugin::HapticInstance>(*resolved.info, &impl->host, resolved.params));
+    impl->devices.push_back(std::make_unique<plugin::HapticInstance>(*resolved.info, impl->host->host(), resolved.params));
   }
   for (auto& d : impl->devices) {
     d->start();
@@ -124,10 +96,10 @@ void PluginRig::write(std::size_t site, const Motors& intensity) {
                              route.device->last_error());
 }
 
-int64_t PluginRig::now_ns() const { return rig_now(&impl_->host_ctx); }
+int64_t PluginRig::now_ns() const { return impl_->host->now(); }
 
 void PluginRig::sleep_until_ns(int64_t t_ns) {
-  std::this_thread::sleep_until(impl_->host_ctx.t0 + std::chrono::nanoseconds(t_ns));
+  std::this_thread::sleep_until(impl_->host->start_time() + std::chrono::nanoseconds(t_ns));
 }
 
 std::atomic<bool>& cancel_requested() {

@@ -10,30 +10,14 @@
 #include "config/trial_config.hpp"
 #include "input_tools/sample_format.hpp"
 #include "loop/runtime.hpp"
+#include "plugin/host_services.hpp"
 #include "plugin/instances.hpp"
 #include "plugin/loader.hpp"
-#include "stages/pipeline.hpp"
+#include "stages/stage_config.hpp"
 
 namespace haptel::input_tools {
 
 namespace {
-
-struct HostContext {
-  std::atomic<int64_t> now_ns{0};
-  std::ostream* log = nullptr;
-  std::mutex mutex;
-};
-
-extern "C" void session_log(void* ctx, int32_t level, const char* plugin, const char* message) {
-  auto* host = static_cast<HostContext*>(ctx);
-  static const char* names[] = {"debug", "info", "warn", "error"};
-  std::lock_guard lock(host->mutex);
-  if (host->log)
-    *host->log << "[" << names[level < 0 || level > 3 ? 3 : level] << "] " << (plugin ? plugin : "?") << ": "
-               << (message ? message : "") << std::endl;
-}
-
-extern "C" int64_t session_now(void* ctx) { return static_cast<HostContext*>(ctx)->now_ns.load(); }
 
 int64_t steady_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -43,26 +27,17 @@ int64_t steady_ns() {
 }  // namespace
 
 struct InputSession::Impl {
-  HostContext host_ctx;
-  haptel_host host{};
-  std::string urdf_path, scene_path, config_dir, asset_dir = loop::asset_dir();
+  std::unique_ptr<plugin::HostServices> host;  // before the input, which uses it until destroyed
   std::string run_mode = "realtime";
   plugin::Registry registry;
   std::unique_ptr<plugin::InputInstance> input;
   bool started = false;
 
-  void init_host(std::ostream& log) {
-    host_ctx.log = &log;
-    host.struct_size = sizeof host;
-    host.ctx = &host_ctx;
-    host.log = session_log;
-    host.now_ns = session_now;
-    host.urdf_path = urdf_path.c_str();
-    host.scene_path = scene_path.c_str();
-    host.out_dir = "";
-    // A plug-in resolves its relative paths as in `haptel run`: the config's folder, then the assets.
-    host.config_dir = config_dir.c_str();
-    host.asset_dir = asset_dir.c_str();
+  // A plug-in resolves its relative paths as in `haptel run`: the config's folder, then the assets.
+  void init_host(plugin::HostSettings settings, std::ostream& log) {
+    settings.asset_dir = loop::asset_dir();
+    settings.print_to = &log;
+    host = std::make_unique<plugin::HostServices>(std::move(settings));
   }
 };
 
@@ -75,15 +50,16 @@ std::unique_ptr<InputSession> InputSession::from_config(const std::string& confi
   auto impl = std::make_unique<Impl>();
   const config::TrialConfig cfg =
       config::load_trial_config(config_path, overrides, loop::asset_dir(), stages::stage_schema());
-  impl->urdf_path = cfg.urdf_path;
-  impl->scene_path = cfg.scene_path;
-  impl->config_dir = std::filesystem::absolute(cfg.file).parent_path().string();
   impl->run_mode = cfg.values.string("run.mode");
-  impl->init_host(log);
-  impl->host.seed = static_cast<uint64_t>(cfg.values.integer("run.seed"));
-  impl->host.realtime = impl->run_mode == "realtime" ? 1 : 0;
+  plugin::HostSettings settings;
+  settings.urdf_path = cfg.urdf_path;
+  settings.scene_path = cfg.scene_path;
+  settings.config_dir = std::filesystem::absolute(cfg.file).parent_path().string();
+  settings.seed = static_cast<uint64_t>(cfg.values.integer("run.seed"));
+  settings.realtime = impl->run_mode == "realtime";
+  impl->init_host(std::move(settings), log);
   auto resolved = plugin::resolve_plugin(impl->registry, cfg.file, cfg.input, HAPTEL_KIND_INPUT);
-  impl->input = std::make_unique<plugin::InputInstance>(*resolved.info, &impl->host, resolved.params);
+  impl->input = std::make_unique<plugin::InputInstance>(*resolved.info, impl->host->host(), resolved.params);
   return std::unique_ptr<InputSession>(new InputSession(std::move(impl)));
 }
 
@@ -91,15 +67,16 @@ std::unique_ptr<InputSession> InputSession::from_params(const std::string& plugi
                                                         const std::vector<std::pair<std::string, std::string>>& params,
                                                         std::ostream& log) {
   auto impl = std::make_unique<Impl>();
-  impl->init_host(log);
-  impl->host.realtime = 1;
+  plugin::HostSettings settings;
+  settings.realtime = true;
+  impl->init_host(std::move(settings), log);
   config::PluginBlock block;
   block.section = "input";
   block.plugin = plugin_name;
   block.line = 0;
   for (const auto& [k, v] : params) block.params.push_back({k, v, false, false, 0});
   auto resolved = plugin::resolve_plugin(impl->registry, "(command line)", block, HAPTEL_KIND_INPUT);
-  impl->input = std::make_unique<plugin::InputInstance>(*resolved.info, &impl->host, resolved.params);
+  impl->input = std::make_unique<plugin::InputInstance>(*resolved.info, impl->host->host(), resolved.params);
   return std::unique_ptr<InputSession>(new InputSession(std::move(impl)));
 }
 
@@ -118,7 +95,7 @@ void InputSession::stop() {
   }
 }
 
-void InputSession::set_now_ns(int64_t t_ns) { impl_->host_ctx.now_ns.store(t_ns); }
+void InputSession::set_now_ns(int64_t t_ns) { impl_->host->set_now(t_ns); }
 
 haptel_hand_sample InputSession::sample(int64_t t_ns) {
   haptel_hand_sample s{};

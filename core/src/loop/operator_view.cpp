@@ -7,6 +7,22 @@ namespace haptel::loop {
 
 OperatorViewBuilder::OperatorViewBuilder(std::vector<std::string> hand_links) : hand_links_(std::move(hand_links)) {}
 
+namespace {
+
+// The pose as log.csv holds it (a unit quaternion, w >= 0), so what the operator is shown is what a user
+// reads in the log's E_* columns, to the last bit.
+Eigen::Isometry3d as_logged(const Eigen::Isometry3d& T) {
+  Eigen::Quaterniond q(T.linear());
+  q.normalize();
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = q.normalized().toRotationMatrix();
+  out.translation() = T.translation();
+  return out;
+}
+
+}  // namespace
+
 bool OperatorViewBuilder::is_hand_link(const char* name) const {
   for (const auto& link : hand_links_)
     if (std::strncmp(link.c_str(), name, HAPTEL_NAME_LEN) == 0) return true;
@@ -14,17 +30,12 @@ bool OperatorViewBuilder::is_hand_link(const char* name) const {
 }
 
 const haptel_operator_view& OperatorViewBuilder::build(int64_t t_ns, const haptel_robot_state& state,
-                                                       const log::LogRow& row, const haptel_task_state* task,
+                                                       const Eigen::Isometry3d& T_B_E, const haptel_task_state* task,
                                                        std::span<const haptel_true_contact> contacts) {
   view_ = {};
   view_.struct_size = sizeof(view_);
   view_.t_ns = t_ns;
-  const Eigen::Vector3d p_B_E(row[log::col::E], row[log::col::E + 1], row[log::col::E + 2]);
-  Eigen::Quaterniond q_B_E(row[log::col::E + 6], row[log::col::E + 3], row[log::col::E + 4], row[log::col::E + 5]);
-  Eigen::Isometry3d T_B_E = Eigen::Isometry3d::Identity();
-  T_B_E.linear() = q_B_E.normalized().toRotationMatrix();
-  T_B_E.translation() = p_B_E;
-  Eigen::Map<Eigen::Matrix4d>(view_.T_B_E) = T_B_E.matrix();
+  Eigen::Map<Eigen::Matrix4d>(view_.T_B_E) = as_logged(T_B_E).matrix();
   view_.g_r_measured = state.g_r_measured;
   view_.robot_stopped = state.safety_mode != HAPTEL_SAFETY_NORMAL || state.robot_mode == HAPTEL_ROBOT_STOPPED;
   if (task != nullptr && task->has_task) {

@@ -10,7 +10,7 @@
 
 #include "haptel/backend_abi.h"
 #include "haptel/input_abi.h"
-#include "log/log_row.hpp"
+#include <Eigen/Geometry>
 
 namespace haptel::loop {
 
@@ -19,8 +19,8 @@ class OperatorViewBuilder {
   // `hand_links`: the robot links a camera on the wrist shows (from the wrist sensor to the tip).
   explicit OperatorViewBuilder(std::vector<std::string> hand_links);
 
-  // `row` is the cycle's log row after the pipeline (its measured pose T_B_E); allocation-free.
-  const haptel_operator_view& build(int64_t t_ns, const haptel_robot_state& state, const log::LogRow& row,
+  // T_B_E: the robot hand's pose from the measured joints (the pipeline's); allocation-free.
+  const haptel_operator_view& build(int64_t t_ns, const haptel_robot_state& state, const Eigen::Isometry3d& T_B_E,
                                     const haptel_task_state* task, std::span<const haptel_true_contact> contacts);
 
  private:

@@ -1,14 +1,16 @@
-// The runtime: builds a trial from its config (plug-ins, model, pipeline) and owns the control loop.
+// The runtime: builds a trial from its config (trial.hpp: plug-ins, model, pipeline, sites) and runs
+// its control loop (runtime.cpp).
 //
 // Every cycle k, with the period the backend gives:
 //   s = backend.read_state()            EXTERNAL clock: the robot paces; STEPPED: the sim steps one period
 //   h = input.sample(t)                 deterministic at the runtime time in --fast runs
 //   pipeline.cycle(s, h) -> command, haptic motor values, estimates, safety verdict
+//   log row <- the cycle's result       (cycle_log.hpp; the ground truth fills its gt_* columns)
 //   haptic lane: frames to the armbands at their period / on onset
 //   backend.write_command(command)
-//   log row -> ring -> writer thread
-// Any fault (a plug-in error, a non-finite value, a safety trip, a signal) commands backend.stop() first,
-// then the log is flushed and summary.json written.
+//   task monitor (the success rule), pacer (--realtime)
+// Any fault (a plug-in error, a non-finite value, a safety trip) commands backend.stop() first, then the
+// log is flushed and summary.json written; outcome.hpp lists how a trial can end.
 #pragma once
 
 #include <atomic>

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "stages/pipeline.hpp"
-
 namespace haptel::stages {
 
 SafetyVerdict check_safety(const SafetyInput& in, const SafetyConfig& config) {

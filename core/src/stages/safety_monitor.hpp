@@ -18,6 +18,16 @@
 
 namespace haptel::stages {
 
+// Safety codes, logged in the `safety` column and reported in summary.json.
+enum SafetyCode : int {
+  kSafetyNormal = 0,
+  kSafetyEeForce = 1,       // end-effector force above the limit
+  kSafetyJointTorque = 2,   // estimated external joint torque above the limit
+  kSafetyNonFinite = 3,     // a NaN/inf in the state or command
+  kSafetyBackendStop = 4,   // the robot itself reports a protective/emergency stop
+  kSafetyWorkspace = 5,     // desired pose outside the workspace box (command clipped, not a stop)
+};
+
 struct SafetyLimits {
   double ee_force_N = 150.0;
   Vector6 joint_torque_Nm = (Vector6() << 42.0, 42.0, 42.0, 10.0, 10.0, 10.0).finished();

@@ -135,6 +135,14 @@ model::ModelSpec model_spec_from_config(const config::Values& v, const std::stri
   return spec;
 }
 
+std::unique_ptr<Pipeline> make_pipeline(const config::Values& values, const model::RobotModel& model) {
+  try {
+    return std::make_unique<Pipeline>(read_pipeline_config(values), model);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+}
+
 config::Values default_stage_values() {
   config::Values v;
   for (const auto& e : stage_schema()) v.set(e.key, e.default_value ? e.default_value : "");

@@ -3,7 +3,7 @@
 // files against this table and fills in the defaults; stage_config.cpp reads the values into the stages'
 // config structs. Defaults are the paper's values (Bimbo et al., "Teleoperation in cluttered
 // environments using wearable haptic feedback"), or ours where the paper gives none (said so).
-#include "stages/pipeline.hpp"
+#include "stages/stage_config.hpp"
 
 namespace haptel::stages {
 
@@ -30,12 +30,12 @@ constexpr config::SchemaEntry kStageSchema[] = {
     {"control.workspace_max", HAPTEL_PARAM_NUMBER_LIST, "m", "0.95,0.95,1.1", "opposite workspace box corner in B"},
 
     // ---- estimation: paper Sec. III-B (Eq. 3, 7-13) and the momentum observer ----
-    {"estimation.estimator", HAPTEL_PARAM_STRING, "", "static", "static (paper Eq. 10, neglects M qdd + C qd) | momentum_observer (De Luca/Haddadin residual)"},
+    {"estimation.estimator", HAPTEL_PARAM_STRING, "", "static", "static (paper Eq. 10, neglects M qdd + C qd) | momentum_observer (De Luca/Haddadin residual)", "static|momentum_observer"},
     {"estimation.k_tau", HAPTEL_PARAM_NUMBER_LIST, "N·m/A", "13.2,13.2,13.2,9.3,9.3,9.3", "torque per motor current K_tau (Eq. 3; paper's linear fit)"},
     {"estimation.friction_L", HAPTEL_PARAM_NUMBER_LIST, "N·m", "7.8,11.0,8.0,2.0,2.0,2.0", "sigmoid friction amplitudes L_i (Eq. 12; paper's fit, Fig. 4)"},
     {"estimation.friction_slope", HAPTEL_PARAM_NUMBER, "s/rad", "50", "sigmoid friction slope (Eq. 12; paper: 50)"},
     {"estimation.friction_viscous", HAPTEL_PARAM_NUMBER_LIST, "N·m·s/rad", "0,0,0,0,0,0", "viscous friction b_i added to Eq. 12: F_i + b_i qd_i (ours; the paper fits none; `haptel calibrate` identifies it)"},
-    {"estimation.arm_wrench_map", HAPTEL_PARAM_STRING, "", "consistent", "Eq. 13: consistent (w_k = R^T (J^T)+ tau_k, damped) | paper_literal (R^T J tau_k as printed) | contact_link (ours: the force at the isolated link's centre of mass) | contact_point (ours: the force at the point of the isolated link's collision surface that best explains tau_k, in the direction of the best point over that link and the links beyond it)"},
+    {"estimation.arm_wrench_map", HAPTEL_PARAM_STRING, "", "consistent", "Eq. 13: consistent (w_k = R^T (J^T)+ tau_k, damped) | paper_literal (R^T J tau_k as printed) | contact_link (ours: the force at the isolated link's centre of mass) | contact_point (ours: the force at the point of the isolated link's collision surface that best explains tau_k, in the direction of the best point over that link and the links beyond it)", "consistent|paper_literal|contact_link|contact_point"},
     {"estimation.contact_point_spacing", HAPTEL_PARAM_NUMBER, "m", "0.02", "contact_point: distance between candidate points on the URDF collision surfaces (ours)"},
     {"estimation.contact_tangential_sigma", HAPTEL_PARAM_NUMBER, "N", "10", "contact_point: scale of the tangential (friction) force the fit allows beside the normal push (ours)"},
     {"estimation.contact_force_sigma", HAPTEL_PARAM_NUMBER, "N", "30", "contact_point: scale of contact forces, the prior that keeps points next to a joint axis from explaining tau_k with huge forces (ours)"},
@@ -52,7 +52,7 @@ constexpr config::SchemaEntry kStageSchema[] = {
     {"haptic_map.scale", HAPTEL_PARAM_NUMBER, "1/N", "15", "motor byte per newton of Eq. 14 (paper: 15), clamped to 0..255"},
     {"haptic_map.forearm_motors", HAPTEL_PARAM_STRING, "", "+x,-x,+y,-y", "force axis and sign of forearm motors 1-4, w_w in E (paper's Eq. 14 order)"},
     {"haptic_map.upper_arm_motors", HAPTEL_PARAM_STRING, "", "+x,-x,+y,-y", "force axis and sign of upper-arm motors 1-4, w_k in E (paper's Eq. 14 order)"},
-    {"haptic_map.hold", HAPTEL_PARAM_STRING, "", "peak_hold", "between packets keep peak_hold (peak per motor, so a short impact is felt) | latest"},
+    {"haptic_map.hold", HAPTEL_PARAM_STRING, "", "peak_hold", "between packets keep peak_hold (peak per motor, so a short impact is felt) | latest", "peak_hold|latest"},
 
     // ---- safety: paper Sec. IV-D (UR protective stop) ----
     {"safety.ee_force_limit", HAPTEL_PARAM_NUMBER, "N", "150", "UR protective stop: end-effector force (paper Sec. IV-D)"},

@@ -16,7 +16,7 @@ namespace {
 constexpr SchemaEntry kPipelineSchema[] = {
     {"control.ik_lambda", HAPTEL_PARAM_NUMBER, "", "0.01", "damping"},
     {"control.ik_weights", HAPTEL_PARAM_NUMBER_LIST, "", "1,1,1,1,1,1", "weights"},
-    {"estimation.estimator", HAPTEL_PARAM_STRING, "", "static", "which"},
+    {"estimation.estimator", HAPTEL_PARAM_STRING, "", "static", "which", "static|momentum_observer"},
     {"haptic_map.hold", HAPTEL_PARAM_STRING, "", "peak", "hold"},
     {"safety.enabled", HAPTEL_PARAM_BOOL, "", "true", "on"},
 };
@@ -161,4 +161,25 @@ TEST(CanonicalValue, Types) {
   EXPECT_EQ(canonical_value("1, 2 ,3", false, HAPTEL_PARAM_NUMBER_LIST), "1,2,3");
   EXPECT_THROW(canonical_value("", false, HAPTEL_PARAM_NUMBER_LIST), std::invalid_argument);
   EXPECT_THROW(canonical_value("a,b", true, HAPTEL_PARAM_STRING), std::invalid_argument);
+}
+
+TEST_F(ConfigFiles, AnEnumKeyTakesOnlyItsAllowedValuesNamingFileLineAndKey) {
+  EXPECT_EQ(load(std::string(kMinimal) + "estimation:\n  estimator: momentum_observer\n").values.string("estimation.estimator"),
+            "momentum_observer");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "estimation:\n  estimator: kalman\n"),
+            file() + ":6: estimation.estimator: expected static or momentum_observer, got 'kalman'");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "run:\n  mode: slow\n"),
+            file() + ":6: run.mode: expected fast or realtime, got 'slow'");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "clutch: {source: foot}\n"),
+            file() + ":5: clutch.source: expected auto, key or device, got 'foot'");
+  // An override is checked like the file's own value.
+  EXPECT_NE(error_of(kMinimal, {"clutch.key_mode=sticky"}).find("clutch.key_mode: expected hold or toggle, got 'sticky'"),
+            std::string::npos);
+}
+
+TEST(SchemaEntry, AllowedValuesSplitTheList) {
+  const SchemaEntry open{"k", HAPTEL_PARAM_STRING, "", "", "doc"};
+  const SchemaEntry closed{"k", HAPTEL_PARAM_STRING, "", "a", "doc", "a|bb|c"};
+  EXPECT_TRUE(allowed_values(open).empty());
+  EXPECT_EQ(allowed_values(closed), (std::vector<std::string>{"a", "bb", "c"}));
 }

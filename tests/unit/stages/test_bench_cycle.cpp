@@ -7,11 +7,11 @@
 #include <thread>
 
 #include "log/machine.hpp"
-#include "stages/bench_cycle.hpp"
+#include "bench/cycle_bench.hpp"
 
-using haptel::stages::BenchCycleOptions;
-using haptel::stages::print_bench_cycle;
-using haptel::stages::run_bench_cycle;
+using haptel::bench::BenchCycleOptions;
+using haptel::bench::print_bench_cycle;
+using haptel::bench::run_bench_cycle;
 
 namespace {
 std::uint64_t fake_counter() { return 0; }

@@ -21,10 +21,8 @@
 
 using namespace stage_test;
 using namespace haptel::stages;
-using haptel::log::LogRow;
 using haptel::model::Frame;
 using haptel::model::RobotModel;
-namespace col = haptel::log::col;
 
 namespace {
 
@@ -140,7 +138,8 @@ class PipelineUr5 : public ::testing::Test {
 
 void run_fig6(const RobotModel& model, const haptel::config::Values& values, bool observer) {
   Fig6 fig(model);
-  Pipeline dut(values, model);
+  const auto dut_owner = make_pipeline(values, model);
+  Pipeline& dut = *dut_owner;
   const Loads none;
   Loads arm, both, hand;
   arm.f4_B = both.f4_B = {0, 0, -20};   // a 2 kg weight on link 4
@@ -162,32 +161,25 @@ void run_fig6(const RobotModel& model, const haptel::config::Values& values, boo
                           {"unloaded again", none, false, false}};
   for (const auto& ph : phases) {
     CycleResult out;
-    LogRow row;
-    row.clear();
-    for (int k = 0; k < 60; ++k) dut.cycle(fig.state(ph.loads), h, 0.008, out, row);  // 0.48 s per phase
+    for (int k = 0; k < 60; ++k) out = dut.cycle(fig.state(ph.loads), h, 0.008);  // 0.48 s per phase
     SCOPED_TRACE(std::string(ph.name) + (observer ? " (observer)" : " (static)"));
     EXPECT_EQ(out.haptics.upper_arm_active, ph.arm_on);
     EXPECT_EQ(out.haptics.forearm_active, ph.hand_on);
-    EXPECT_EQ(row[col::ua_on], ph.arm_on ? 1.0 : 0.0);
-    EXPECT_EQ(row[col::fa_on], ph.hand_on ? 1.0 : 0.0);
-    Vector6 tau_k, tau_e;
-    for (int i = 0; i < 6; ++i) {
-      tau_k[i] = row[col::tau_k + i];
-      tau_e[i] = row[col::tau_e + i];
-    }
+    const Vector6 tau_k = out.estimate.tau_k;
+    const Vector6 tau_e = out.estimate.tau_e;
     const double tol = observer ? 1e-4 : 1e-8;
     EXPECT_LT((tau_k - fig.expected_tau_k(ph.loads)).norm(), tol) << tau_k.transpose();
     EXPECT_LT((tau_e - fig.expected_tau_e(ph.loads)).norm(), tol) << tau_e.transpose();
-    EXPECT_EQ(row[col::iso], ph.arm_on ? 4.0 : 0.0);
+    EXPECT_EQ(out.estimate.isolation, ph.arm_on ? 4 : 0);
     EXPECT_EQ(out.safety_code, kSafetyNormal) << out.safety_detail;
     // The hand channel's force is the hand contact, in E.
-    Vector3d f_w_E(row[col::ww], row[col::ww + 1], row[col::ww + 2]);
+    const Vector3d f_w_E = out.estimate.w_w_E.head<3>();
     const Vector3d fh_E = model.pose(Frame::Tip, fig.q).linear().transpose() * ph.loads.fh_B;
     EXPECT_LT((f_w_E - fh_E).norm(), 1e-8);
     if (observer) {
-      EXPECT_TRUE(std::isfinite(row[col::r]));
+      EXPECT_TRUE(out.residual.allFinite());
     } else {
-      EXPECT_TRUE(std::isnan(row[col::r]));
+      EXPECT_TRUE(out.residual.array().isNaN().all());
     }
   }
 }
@@ -210,7 +202,8 @@ TEST_F(PipelineUr5, Fig6WithTheMomentumObserver) {
 TEST_F(PipelineUr5, HandInertiaCompensationDoesNotCallTheStopTransientAContact) {
   values.set("estimation.hand_inertia", "true");
   Fig6 fig(model);
-  Pipeline dut(values, model);
+  const auto dut_owner = make_pipeline(values, model);
+  Pipeline& dut = *dut_owner;
   const haptel_hand_sample h = idle_hand();
   const double dt = 0.008, m_H = model.hand_mass_kg();
   Vector6 qd = Vector6::Zero();
@@ -222,40 +215,38 @@ TEST_F(PipelineUr5, HandInertiaCompensationDoesNotCallTheStopTransientAContact) 
   // The stop's mean deceleration over one period, and the load it puts on the sensor.
   const Vector3d a_stop = -v_cog / dt;
   ASSERT_GT(m_H * a_stop.norm(), 2 * 5.0);  // the transient below exceeds the 5 N threshold
-  auto cycle = [&](const Loads& l, const Vector6& qd_now, CycleResult& out, LogRow& row) {
+  auto cycle = [&](const Loads& l, const Vector6& qd_now, CycleResult& out) {
     haptel_robot_state st = fig.state(l);
     for (int i = 0; i < 6; ++i) st.qd[i] = qd_now[i];
-    row.clear();
-    dut.cycle(st, h, dt, out, row);
+    out = dut.cycle(st, h, dt);
   };
   CycleResult out;
-  LogRow row;
   dut.start(fig.state(Loads{}));
-  for (int k = 0; k < 20; ++k) cycle(Loads{}, qd, out, row);  // steady motion, nothing touching
+  for (int k = 0; k < 20; ++k) cycle(Loads{}, qd, out);  // steady motion, nothing touching
   EXPECT_FALSE(out.haptics.forearm_active);
   // Steady motion with a 9 N push on the palm: read in full (no acceleration change, no allowance).
   Loads push;
   push.fh_B = {0, 0, -9};
-  for (int k = 0; k < 3; ++k) cycle(push, qd, out, row);
+  for (int k = 0; k < 3; ++k) cycle(push, qd, out);
   EXPECT_TRUE(out.haptics.forearm_active);
-  EXPECT_NEAR(Vector3d(row[col::ww], row[col::ww + 1], row[col::ww + 2]).norm(), 9.0, 1e-6);
-  for (int k = 0; k < 3; ++k) cycle(Loads{}, qd, out, row);
+  EXPECT_NEAR(out.estimate.w_w_E.head<3>().norm(), 9.0, 1e-6);
+  for (int k = 0; k < 3; ++k) cycle(Loads{}, qd, out);
   EXPECT_FALSE(out.haptics.forearm_active);
   // The stop: the sensor carries the hand's inertial load of the mean deceleration (compensated) ...
   Loads braking;
   braking.fh_B = -m_H * a_stop;
-  cycle(braking, Vector6::Zero(), out, row);
+  cycle(braking, Vector6::Zero(), out);
   EXPECT_FALSE(out.haptics.forearm_active);
   // ... then, at rest, a swing load of 70 % of m_H |Δa| for one sample: no contact.
   Loads swing;
   swing.fh_B = -0.7 * m_H * a_stop;
-  cycle(swing, Vector6::Zero(), out, row);
-  EXPECT_FALSE(out.haptics.forearm_active) << "hand force read " << Vector3d(row[col::ww], row[col::ww + 1], row[col::ww + 2]).norm();
+  cycle(swing, Vector6::Zero(), out);
+  EXPECT_FALSE(out.haptics.forearm_active) << "hand force read " << out.estimate.w_w_E.head<3>().norm();
   // Back at rest the allowance is gone: the same 9 N push reads in full again.
-  cycle(Loads{}, Vector6::Zero(), out, row);
-  cycle(push, Vector6::Zero(), out, row);
+  cycle(Loads{}, Vector6::Zero(), out);
+  cycle(push, Vector6::Zero(), out);
   EXPECT_TRUE(out.haptics.forearm_active);
-  EXPECT_NEAR(Vector3d(row[col::ww], row[col::ww + 1], row[col::ww + 2]).norm(), 9.0, 1e-6);
+  EXPECT_NEAR(out.estimate.w_w_E.head<3>().norm(), 9.0, 1e-6);
 }
 
 // ur5.urdf has T_S_E = I; the code must not rely on it. The same experiment with the hand frame turned
@@ -286,16 +277,16 @@ TEST(PipelineOffsetHand, Fig6HoldsWhenTheHandFrameIsNotTheSensorFrame) {
   // Without a bias to hide it, the hand's weight (Eq. 7-8, r_H from the CoG in E through T_S_E) must
   // cancel in every orientation.
   values.set("estimation.bias_on_start", "false");
-  Pipeline dut(values, model);
+  const auto dut_owner = make_pipeline(values, model);
+  Pipeline& dut = *dut_owner;
   const haptel_hand_sample h = idle_hand();
   for (const Vector6& q : {v6(0, -1, 1, 0, 0, 0), v6(0.5, -2.0, 0.7, 1.0, 1.2, -2.0), v6(-1, -0.4, 2.1, -2.5, 0.3, 1.0)}) {
     Fig6 fig(model, q);
     fig.sensor_offset.setZero();
     CycleResult out;
-    LogRow row;
-    dut.cycle(fig.state(Loads{}), h, 0.008, out, row);
+    out = dut.cycle(fig.state(Loads{}), h, 0.008);
     Vector6 ww;
-    for (int i = 0; i < 6; ++i) ww[i] = row[col::ww + i];
+    ww = out.estimate.w_w_E;
     EXPECT_LT(ww.norm(), 1e-9) << ww.transpose();
   }
 }
@@ -339,19 +330,15 @@ haptel_hand_sample hand_at(const Isometry3d& T_L_H, bool clutch, bool tracked = 
   return h;
 }
 
-Isometry3d logged_pose(const LogRow& row, int offset) {
-  const Eigen::Quaterniond q(row[offset + 6], row[offset + 3], row[offset + 4], row[offset + 5]);
-  return pose({row[offset], row[offset + 1], row[offset + 2]}, q.toRotationMatrix());
-}
 }  // namespace
 
 TEST_F(PipelineUr5, FollowsTheHandHoldsOnReleaseAndReclutchesWithoutAJump) {
-  Pipeline dut(values, model);
+  const auto dut_owner = make_pipeline(values, model);
+  Pipeline& dut = *dut_owner;
   SimRobot robot;
   const double dt = 0.008;
   dut.start(robot.state(model));
   CycleResult out;
-  LogRow row;
   const Isometry3d E_start = model.pose(Frame::Tip, robot.q);
 
   // Engage and move the hand 5 cm along x of H over 1 s; hold still 1 s more: the robot follows along
@@ -360,7 +347,7 @@ TEST_F(PipelineUr5, FollowsTheHandHoldsOnReleaseAndReclutchesWithoutAJump) {
   for (int k = 0; k <= 250; ++k) {
     const double t = std::min(1.0, k * dt);
     const Isometry3d h = hand * pose({0.05 * t, 0, 0});
-    dut.cycle(robot.state(model), hand_at(h, true), dt, out, row);
+    out = dut.cycle(robot.state(model), hand_at(h, true), dt);
     ASSERT_EQ(out.command.mode, HAPTEL_CMD_JOINT_VELOCITY);
     robot.apply(out.command, dt);
   }
@@ -371,85 +358,86 @@ TEST_F(PipelineUr5, FollowsTheHandHoldsOnReleaseAndReclutchesWithoutAJump) {
 
   // Release and move the hand far away: the robot holds.
   for (int k = 0; k < 50; ++k) {
-    dut.cycle(robot.state(model), hand_at(pose({0.4, -0.3, 0.1}, Rx(1.0)), false), dt, out, row);
+    out = dut.cycle(robot.state(model), hand_at(pose({0.4, -0.3, 0.1}, Rx(1.0)), false), dt);
     EXPECT_EQ(out.command.mode, HAPTEL_CMD_HOLD);
     for (int i = 0; i < 6; ++i) EXPECT_EQ(out.command.qd[i], 0.0);
-    EXPECT_EQ(row[col::clutch], 0.0);
+    EXPECT_FALSE(out.clutch_engaged);
     robot.apply(out.command, dt);
   }
   EXPECT_LT((model.pose(Frame::Tip, robot.q).matrix() - E_moved.matrix()).norm(), 1e-12);
 
   // Re-engage there: zero command at once (T_B_D = T_B_E), and D continues from E without a jump.
-  dut.cycle(robot.state(model), hand_at(pose({0.4, -0.3, 0.1}, Rx(1.0)), true), dt, out, row);
-  EXPECT_EQ(row[col::clutch], 1.0);
+  out = dut.cycle(robot.state(model), hand_at(pose({0.4, -0.3, 0.1}, Rx(1.0)), true), dt);
+  EXPECT_TRUE(out.clutch_engaged);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(out.command.qd[i], 0.0, 1e-9);
-  EXPECT_LT((logged_pose(row, col::D).matrix() - E_moved.matrix()).norm(), 1e-9);
-  EXPECT_LT((logged_pose(row, col::E).matrix() - E_moved.matrix()).norm(), 1e-9);
+  EXPECT_LT((out.T_B_D.matrix() - E_moved.matrix()).norm(), 1e-9);
+  EXPECT_LT((out.T_B_E.matrix() - E_moved.matrix()).norm(), 1e-9);
 }
 
 TEST_F(PipelineUr5, TrackingLossHoldsTheRobotAndTheGrasp) {
-  Pipeline dut(values, model);
+  const auto dut_owner = make_pipeline(values, model);
+  Pipeline& dut = *dut_owner;
   SimRobot robot;
   dut.start(robot.state(model));
   CycleResult out;
-  LogRow row;
-  dut.cycle(robot.state(model), hand_at(Isometry3d::Identity(), true, true, kPi / 2), 0.008, out, row);
+  out = dut.cycle(robot.state(model), hand_at(Isometry3d::Identity(), true, true, kPi / 2), 0.008);
   EXPECT_DOUBLE_EQ(out.command.g_r, 0.5);
-  EXPECT_DOUBLE_EQ(row[col::g_r], 0.5);
-  dut.cycle(robot.state(model), hand_at(Isometry3d::Identity(), true, false, kPi), 0.008, out, row);
+  out = dut.cycle(robot.state(model), hand_at(Isometry3d::Identity(), true, false, kPi), 0.008);
   EXPECT_EQ(out.command.mode, HAPTEL_CMD_HOLD);
   EXPECT_DOUBLE_EQ(out.command.g_r, 0.5);  // the lost sample's g_h is not used
-  EXPECT_EQ(row[col::tracking], 0.0);
 }
 
 TEST_F(PipelineUr5, WorkspaceClipIsLoggedButDoesNotStop) {
   values.set("control.workspace_min", "-0.95,-0.95,-1.0");
   values.set("control.workspace_max", "0.95,0.95,0.0");  // everything above the base plane is out
-  Pipeline dut(values, model);
+  const auto dut_owner = make_pipeline(values, model);
+  Pipeline& dut = *dut_owner;
   SimRobot robot;
   dut.start(robot.state(model));
   CycleResult out;
-  LogRow row;
-  dut.cycle(robot.state(model), hand_at(Isometry3d::Identity(), true), 0.008, out, row);
+  out = dut.cycle(robot.state(model), hand_at(Isometry3d::Identity(), true), 0.008);
   EXPECT_EQ(out.safety_code, kSafetyWorkspace);
   EXPECT_FALSE(out.stop);
-  EXPECT_NEAR(row[col::D + 2], 0.0, 1e-12);
+  EXPECT_NEAR(out.T_B_D.translation().z(), 0.0, 1e-12);
 }
 
 TEST_F(PipelineUr5, ALargeHandForceStopsTheRobot) {
   Fig6 fig(model);
-  Pipeline dut(values, model);
+  const auto dut_owner = make_pipeline(values, model);
+  Pipeline& dut = *dut_owner;
   dut.start(fig.state(Loads{}));
   Loads push;
   push.fh_B = {0, 130, 0};  // above the 120 N soft limit
   CycleResult out;
-  LogRow row;
-  dut.cycle(fig.state(push), hand_at(Isometry3d::Identity(), true), 0.008, out, row);
+  out = dut.cycle(fig.state(push), hand_at(Isometry3d::Identity(), true), 0.008);
   EXPECT_TRUE(out.stop);
   EXPECT_EQ(out.safety_code, kSafetyEeForce);
   EXPECT_EQ(out.command.mode, HAPTEL_CMD_STOP);
-  EXPECT_EQ(row[col::safety], kSafetyEeForce);
   EXPECT_NE(std::string(out.safety_detail).find("end-effector force"), std::string::npos);
 }
 
 TEST_F(PipelineUr5, NonFiniteStateStops) {
-  Pipeline dut(values, model);
+  const auto dut_owner = make_pipeline(values, model);
+  Pipeline& dut = *dut_owner;
   SimRobot robot;
   dut.start(robot.state(model));
   auto s = robot.state(model);
   s.qd[2] = NAN;
   CycleResult out;
-  LogRow row;
-  dut.cycle(s, hand_at(Isometry3d::Identity(), true), 0.008, out, row);
+  out = dut.cycle(s, hand_at(Isometry3d::Identity(), true), 0.008);
   EXPECT_TRUE(out.stop);
   EXPECT_EQ(out.safety_code, kSafetyNonFinite);
   EXPECT_EQ(out.command.mode, HAPTEL_CMD_STOP);
+  EXPECT_FALSE(out.state_finite);
+  EXPECT_TRUE(out.estimate.tau_k.array().isNaN().all());  // nothing is estimated from it
+  EXPECT_TRUE(out.estimate.w_w_E.array().isNaN().all());
 }
 
 TEST_F(PipelineUr5, AModelWithAnotherHandIsRefused) {
   values.set("robot.hand_mass", "0.8");
-  EXPECT_THROW(Pipeline(values, model), haptel::config::ConfigError);
+  EXPECT_THROW(make_pipeline(values, model), haptel::config::ConfigError);
+  EXPECT_THROW(Pipeline(read_pipeline_config(values), model), std::invalid_argument);
   auto spec = model_spec_from_config(values, HAPTEL_UR5_URDF);
   const RobotModel heavier(spec);
-  EXPECT_NO_THROW(Pipeline(values, heavier));
+  EXPECT_NO_THROW(make_pipeline(values, heavier));
 }

@@ -37,14 +37,14 @@ void expect_no_allocations(const char* estimator) {
   const haptel::model::RobotModel model(ur5_spec());
   auto values = default_stage_values();
   values.set("estimation.estimator", estimator);
-  Pipeline dut(values, model);
+  const auto dut_owner = make_pipeline(values, model);
+  Pipeline& dut = *dut_owner;
   Vector6 q = ur5_working_posture();
   haptel_hand_sample h{};
   h.struct_size = sizeof h;
   for (int i = 0; i < 4; ++i) h.T_L_H[i * 5] = 1.0;
   h.tracking_valid = 1;
   CycleResult out;
-  haptel::log::LogRow row;
   dut.start(state_at(model, q, 0.0));
   dut.request_bias();
   const long long before = haptel_test::allocations_this_thread();
@@ -53,7 +53,7 @@ void expect_no_allocations(const char* estimator) {
     h.T_L_H[12] = 0.0005 * k;                     // hand moving along x of L
     h.tracking_valid = k % 97 != 0;               // occasional tracking loss
     const double push = (k / 100) % 2 ? 20.0 : 0.0;  // hand contact on and off
-    dut.cycle(state_at(model, q, k == 390 ? 500.0 : push), h, 0.008, out, row);  // one safety stop
+    out = dut.cycle(state_at(model, q, k == 390 ? 500.0 : push), h, 0.008);  // one safety stop
     for (int i = 0; i < 6; ++i) q[i] += out.command.qd[i] * 0.008;
   }
   EXPECT_EQ(haptel_test::allocations_this_thread() - before, 0) << estimator;

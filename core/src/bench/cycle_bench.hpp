@@ -15,7 +15,7 @@
 #include <iosfwd>
 #include <string>
 
-namespace haptel::stages {
+namespace haptel::bench {
 
 struct BenchCycleOptions {
   int cycles = 20000;
@@ -48,4 +48,4 @@ BenchCycleResult run_bench_cycle(const BenchCycleOptions& options);
 // "baseline": {...} with the same keys, ratio_median, ratio_p99, cycles.
 void print_bench_cycle(const BenchCycleResult& result, bool json, std::ostream& out);
 
-}  // namespace haptel::stages
+}  // namespace haptel::bench

@@ -1,4 +1,4 @@
-#include "stages/bench_cycle.hpp"
+#include "bench/cycle_bench.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,6 +8,7 @@
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <ostream>
 #include <vector>
@@ -17,7 +18,9 @@
 #include "stages/pipeline.hpp"
 #include "stages/stage_config.hpp"
 
-namespace haptel::stages {
+namespace haptel::bench {
+
+using namespace stages;  // the stage types: Vector6, Isometry3d, ...
 
 namespace {
 
@@ -90,18 +93,10 @@ CycleTiming summarise(std::vector<double>& us, std::uint64_t allocs, bool counte
   return t;
 }
 
-Isometry3d logged_desired_pose(const log::LogRow& row) {
-  Eigen::Quaterniond q(row[log::col::D + 6], row[log::col::D + 3], row[log::col::D + 4], row[log::col::D + 5]);
-  Isometry3d T = Isometry3d::Identity();
-  T.linear() = q.normalized().toRotationMatrix();
-  T.translation() = Vector3d(row[log::col::D], row[log::col::D + 1], row[log::col::D + 2]);
-  return T;
-}
-
 // One run of the closed loop; `baseline` adds the paper's full LMA solve per cycle and follows it.
 CycleTiming run(const BenchCycleOptions& o, const model::RobotModel& model, const config::Values& values,
                 bool baseline, int& ik_failures, double& track_error, int& safety_stops) {
-  Pipeline pipeline(values, model);
+  const std::unique_ptr<Pipeline> pipeline = make_pipeline(values, model);
   const double kp = read_pipeline_config(values).ik.kp;
   KDL::ChainIkSolverPos_LMA lma(model.kdl_chain());
   KDL::JntArray q_seed(6), q_out(6);
@@ -111,10 +106,8 @@ CycleTiming run(const BenchCycleOptions& o, const model::RobotModel& model, cons
   us.reserve(static_cast<std::size_t>(o.cycles));
   std::uint64_t allocs = 0;
   CycleResult out;
-  log::LogRow row;
-  row.clear();
   double error_sum = 0.0;
-  pipeline.start(robot_state(model, q, qd, 0.0));
+  pipeline->start(robot_state(model, q, qd, 0.0));
   const int total = o.warmup_cycles + o.cycles;
   for (int k = 0; k < total; ++k) {
     const double t = k * o.dt_s;
@@ -124,11 +117,11 @@ CycleTiming run(const BenchCycleOptions& o, const model::RobotModel& model, cons
 
     const std::uint64_t a0 = o.heap_allocations ? o.heap_allocations() : 0;
     const auto t0 = Clock::now();
-    pipeline.cycle(s, h, o.dt_s, out, row);
+    out = pipeline->cycle(s, h, o.dt_s);
     if (out.stop) ++safety_stops;
     if (baseline) {
       // The paper's controller: solve the IK to T_B_D fully from the current q, then q̇ = K_p Δq.
-      const Isometry3d T_B_D = logged_desired_pose(row);
+      const Isometry3d& T_B_D = out.T_B_D;
       KDL::Frame target;
       for (int r = 0; r < 3; ++r) {
         target.p(r) = T_B_D.translation()[r];
@@ -146,9 +139,7 @@ CycleTiming run(const BenchCycleOptions& o, const model::RobotModel& model, cons
     if (k >= o.warmup_cycles) {
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
       allocs += a1 - a0;
-      error_sum += (Vector3d(row[log::col::D], row[log::col::D + 1], row[log::col::D + 2]) -
-                    Vector3d(row[log::col::E], row[log::col::E + 1], row[log::col::E + 2]))
-                       .norm();
+      error_sum += (out.T_B_D.translation() - out.T_B_E.translation()).norm();
     }
     // A perfect velocity servo, with the UR5's joint speed limit applied to the baseline's command too.
     const double peak = qd_cmd.cwiseAbs().maxCoeff();
@@ -219,4 +210,4 @@ void print_bench_cycle(const BenchCycleResult& r, bool json, std::ostream& out) 
   out << buf << "machine: " << log::machine_text(log::this_machine()) << "\n";
 }
 
-}  // namespace haptel::stages
+}  // namespace haptel::bench
