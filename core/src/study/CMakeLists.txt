@@ -3,12 +3,9 @@
 haptel_core_library(haptel_study_stats stats.cpp study_stats.cpp)
 target_link_libraries(haptel_study_stats PRIVATE nlohmann_json::nlohmann_json Boost::headers)
 
-# The simulated study's figures (Fig. 9 and Fig. 10 of the paper), drawn with PLplot's svg and pngcairo drivers.
-if(NOT TARGET PkgConfig::PLPLOT)
-  pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
-endif()
+# The simulated study's figures (Fig. 9 and Fig. 10 of the paper).
 haptel_core_library(haptel_study_figures figures.cpp)
-target_link_libraries(haptel_study_figures PRIVATE PkgConfig::PLPLOT)
+target_link_libraries(haptel_study_figures PRIVATE haptel_plot PkgConfig::PLPLOT)
 
 # `haptel study run / merge / report`: the design, the trials as child `haptel run`s, trials.csv, and the
 # results of a whole study (statistics and figures).

@@ -1,7 +1,4 @@
-// Fig. 9 and Fig. 10 through PLplot's C API. PLplot calls exit() on the errors it cannot handle (a
-// file it cannot open, an unknown device), so everything it would fail on is checked here first and
-// reported as an exception instead: the output file is opened by us and handed over with plsfile(),
-// which also keeps PLplot from reading "%n" in a path as a family-file pattern.
+// Fig. 9 and Fig. 10 through PLplot's C API (the files: plot/plot_file.hpp).
 #include "study/figures.hpp"
 
 #include <plplot/plplot.h>
@@ -20,120 +17,12 @@
 #include <stdexcept>
 #include <utility>
 
-#if defined(__SANITIZE_ADDRESS__)
-// Fontconfig (under PLplot's cairo driver) fills a font cache the first time text is laid out and never
-// frees it: the same few hundred blocks however many figures are drawn. LeakSanitizer would fail every
-// sanitized program that draws a figure at exit; only that library is named, so a leak of ours is
-// still reported.
-extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
-#endif
+#include "plot/plot_file.hpp"
 
 namespace haptel::study {
 namespace {
 
-// ---- PLplot streams ----------------------------------------------------------------------------------
-
-// Indices into cmap0, which every stream here loads with kPalette.
-enum Colour : PLINT {
-  kWhite, kBlack, kSlate, kSW, kSN, kHW, kHN, kSoftFill, kSoftLine, kHardFill, kHardLine, kHand, kArm, kPath,
-  kColourCount
-};
-constexpr std::array<std::array<PLINT, 3>, kColourCount> kPalette{{
-    {255, 255, 255}, {0, 0, 0}, {55, 55, 80},        // background, axes and text, subject dots
-    {72, 120, 207}, {166, 196, 236},                 // SW, SN: soft in blue, N lighter
-    {214, 95, 95}, {242, 177, 177},                  // HW, HN: hard in red, N lighter
-    {205, 232, 200}, {60, 140, 60},                  // soft obstacle fill, outline
-    {215, 215, 215}, {70, 70, 70},                   // hard obstacle fill, outline
-    {220, 40, 30}, {30, 80, 220}, {0, 0, 0},         // hand contact, arm contact, hand path
-}};
-
-// PLplot's default character height suits a page a few hundred pixels wide; these pages are larger.
-constexpr double kTextScale = 0.72;
-
-void text_size(double relative) { plschr(0, kTextScale * relative); }
-
-// PLplot's state is global: one figure at a time in the whole process.
-std::mutex& plplot_mutex() {
-  static std::mutex m;
-  return m;
-}
-
-bool has_device(const std::string& device) {
-  // plgDevs fills caller-owned arrays; PLplot 5.15 has well under 64 devices.
-  std::array<const char*, 64> menu{}, names{};
-  const char** menu_p = menu.data();
-  const char** names_p = names.data();
-  int n = static_cast<int>(names.size());
-  plgDevs(&menu_p, &names_p, &n);
-  return std::any_of(names.begin(), names.begin() + std::min<int>(n, names.size()),
-                     [&](const char* d) { return d && device == d; });
-}
-
-// One PLplot stream drawing into one file; ending it hands the caller's own current stream back.
-class PlotFile {
- public:
-  PlotFile(const std::string& path, const std::string& device, PLINT width, PLINT height) {
-    if (!has_device(device))
-      throw std::runtime_error(path + ": PLplot has no '" + device + "' device (is plplot-driver-cairo installed?)");
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-    plgstrm(&previous_);
-    PLINT own = 0;
-    plmkstrm(&own);
-    plsdev(device.c_str());
-    plsfile(f);  // PLplot closes it at plend1()
-    plspage(0, 0, width, height, 0, 0);
-    plscmap0(column(0).data(), column(1).data(), column(2).data(), kColourCount);
-    plinit();
-    pladv(0);
-    text_size(1.0);
-  }
-  ~PlotFile() {
-    plend1();
-    plsstrm(previous_);
-  }
-  PlotFile(const PlotFile&) = delete;
-  PlotFile& operator=(const PlotFile&) = delete;
-
- private:
-  static std::array<PLINT, kColourCount> column(int c) {
-    std::array<PLINT, kColourCount> out{};
-    for (int i = 0; i < kColourCount; ++i) out[i] = kPalette[i][c];
-    return out;
-  }
-  PLINT previous_ = 0;
-};
-
-// Draws one figure twice: as SVG (PLplot's own driver keeps text as <text>, where svgcairo would turn
-// it into glyph outlines) and as PNG. The page is in pixels for the PNG and in points for the SVG.
-void write_svg_and_png(const std::string& dir, const std::string& stem, PLINT width, PLINT height,
-                       const std::function<void()>& draw) {
-  std::lock_guard lock(plplot_mutex());
-  for (const auto& [ext, device] : {std::pair{".svg", "svg"}, std::pair{".png", "pngcairo"}}) {
-    const std::string path = (std::filesystem::path(dir) / (stem + ext)).string();
-    {
-      PlotFile file(path, device, width, height);
-      draw();
-    }
-    std::error_code ec;
-    if (std::filesystem::file_size(path, ec) == 0 || ec)
-      throw std::runtime_error(path + ": PLplot wrote nothing" + (ec ? ": " + ec.message() : std::string()));
-  }
-}
-
-// '#' starts PLplot's text escapes; text from the caller must show as it is.
-std::string plain_text(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    out += c;
-    if (c == '#') out += '#';
-  }
-  return out;
-}
-
-void polyline(const std::vector<double>& x, const std::vector<double>& y) {
-  plline(static_cast<PLINT>(x.size()), x.data(), y.data());
-}
+using namespace plot;
 
 // ---- Fig. 9 --------------------------------------------------------------------------------------------
 
@@ -341,16 +230,15 @@ Box2 extent(const Fig10Trial& t, const std::vector<FigObstacle>& obstacles, View
 }
 
 struct Frame {
-  Box2 top, side;  // world ranges shared by both trials, so their panels compare directly
+  Box2 top, side;  // world ranges shared by every column, so their panels compare directly
 };
 
-Frame fig10_frame(const Fig10Trial& soft, const Fig10Trial& hard, const std::vector<FigObstacle>& obs_soft,
-                  const std::vector<FigObstacle>& obs_hard) {
+Frame path_frame(const std::vector<PathColumn>& columns) {
   Frame f;
   for (View v : {View::top, View::side}) {
     Box2& b = v == View::top ? f.top : f.side;
-    for (const Box2& e : {extent(soft, obs_soft, v), extent(hard, obs_hard, v)})
-      if (!e.empty()) b.add(e.x0, e.y0), b.add(e.x1, e.y1);
+    for (const PathColumn& c : columns)
+      if (const Box2 e = extent(*c.trial, *c.obstacles, v); !e.empty()) b.add(e.x0, e.y0), b.add(e.x1, e.y1);
     if (b.empty()) b = Box2{-0.5, 0.5, -0.5, 0.5};
     // At least 0.2 m each way, so that a trial that hardly moved is not blown up to millimetres.
     const double pad = 0.06 * std::max(b.x1 - b.x0, b.y1 - b.y0);
@@ -407,26 +295,28 @@ void draw_trial(const Fig10Trial& t, View v) {
   }
 }
 
-// Fig. 10's page, in pixels: a column per trial with the top view above the side view (an engineering
-// drawing: they share the x axis), every panel at the same metres-to-pixels scale, so that the page's
-// height follows the scene's proportions.
+// The path figure's page, in pixels: a column per trial with the top view above the side view (an
+// engineering drawing: they share the x axis), every panel at the same metres-to-pixels scale, so that
+// the page's height follows the scene's proportions.
 struct Fig10Layout {
-  static constexpr PLINT kWidth = 1400;
+  static constexpr PLINT kColumnWidth = 700;  // px of page per column
   static constexpr double kColumn = 540;   // px across one panel, at most
   static constexpr double kLegend = 120;   // px for the legend along the bottom edge
   static constexpr double kBelow = 85;     // px under a panel: tick labels and the axis label
   static constexpr double kAbove = 50;     // px over a panel: its title
+  PLINT width = 0;
   double scale = 0;                        // px per metre
   PLINT height = 0;
 };
 
-Fig10Layout fig10_layout(const Frame& f) {
+Fig10Layout fig10_layout(const Frame& f, std::size_t columns) {
   Fig10Layout l;
+  l.width = Fig10Layout::kColumnWidth * static_cast<PLINT>(std::max<std::size_t>(columns, 1));
   const double margins = Fig10Layout::kLegend + 2 * (Fig10Layout::kBelow + Fig10Layout::kAbove) + 20;
   const double tall = (f.top.y1 - f.top.y0) + (f.side.y1 - f.side.y0);
   l.scale = Fig10Layout::kColumn / (f.top.x1 - f.top.x0);
   // A scene much taller than wide would make an endless page: limit it and shrink the scale instead.
-  const double max_height = 1.6 * Fig10Layout::kWidth;
+  const double max_height = 1.6 * 2 * Fig10Layout::kColumnWidth;
   l.scale = std::min(l.scale, (max_height - margins) / tall);
   l.height = static_cast<PLINT>(std::ceil(margins + tall * l.scale));
   return l;
@@ -435,7 +325,7 @@ Fig10Layout fig10_layout(const Frame& f) {
 void draw_view_panel(const Fig10Trial& t, const std::vector<FigObstacle>& obstacles, View v, const Box2& world,
                      double left_px, double bottom_px, const Fig10Layout& l, const std::string& title) {
   const double w = (world.x1 - world.x0) * l.scale, h = (world.y1 - world.y0) * l.scale;
-  plvpor(left_px / Fig10Layout::kWidth, (left_px + w) / Fig10Layout::kWidth, bottom_px / l.height,
+  plvpor(left_px / l.width, (left_px + w) / l.width, bottom_px / l.height,
          (bottom_px + h) / l.height);
   plwind(world.x0, world.x1, world.y0, world.y1);
   draw_obstacles(obstacles, v);
@@ -502,7 +392,7 @@ void draw_fig10_legend(const Fig10Layout& l) {
 
 void write_fig9(const std::vector<TrialRecord>& trials, const std::string& dir) {
   const std::vector<BarPanel> panels = fig9_panels(trials);
-  write_svg_and_png(dir, "fig9", 1400, 1050, [&] {
+  write_figure(dir, "fig9", 1400, 1050, [&] {
     for (std::size_t i = 0; i < panels.size(); ++i) {
       const double x0 = 0.09 + 0.5 * static_cast<double>(i % 2), y0 = i < 2 ? 0.60 : 0.15;
       draw_bar_panel(panels[i], x0, x0 + 0.38, y0, y0 + 0.32);
@@ -514,28 +404,29 @@ void write_fig9(const std::vector<TrialRecord>& trials, const std::string& dir) 
 
 void write_fig10(const Fig10Trial& soft, const Fig10Trial& hard, const std::vector<FigObstacle>& obstacles_soft,
                  const std::vector<FigObstacle>& obstacles_hard, const std::string& dir) {
-  const std::string file = (std::filesystem::path(dir) / "fig10.svg").string();
-  check_shapes(obstacles_soft, file);
-  check_shapes(obstacles_hard, file);
-  const Frame frame = fig10_frame(soft, hard, obstacles_soft, obstacles_hard);
-  const Fig10Layout l = fig10_layout(frame);
-  write_svg_and_png(dir, "fig10", Fig10Layout::kWidth, l.height, [&] {
-    const std::array<const Fig10Trial*, 2> trials{&soft, &hard};
-    const std::array<const std::vector<FigObstacle>*, 2> obstacles{&obstacles_soft, &obstacles_hard};
+  write_path_figure({{&soft, &obstacles_soft, "(a) "}, {&hard, &obstacles_hard, "(b) "}}, dir, "fig10", true);
+}
+
+void write_path_figure(const std::vector<PathColumn>& columns, const std::string& dir, const std::string& stem,
+                       bool png) {
+  const std::string file = (std::filesystem::path(dir) / (stem + ".svg")).string();
+  for (const PathColumn& c : columns) check_shapes(*c.obstacles, file);
+  const Frame frame = path_frame(columns);
+  const Fig10Layout l = fig10_layout(frame, columns.size());
+  write_figure(dir, stem, l.width, l.height, [&] {
     const double side_bottom = Fig10Layout::kLegend + Fig10Layout::kBelow;
     const double top_bottom = side_bottom + (frame.side.y1 - frame.side.y0) * l.scale + Fig10Layout::kAbove +
                               Fig10Layout::kBelow;
-    for (int col = 0; col < 2; ++col) {
-      const std::string& title = trials[col]->title;
-      const std::string label = (col == 0 ? "(a) " : "(b) ") + (title.empty() ? "" : plain_text(title) + ": ");
-      const double left = 140 + col * Fig10Layout::kWidth / 2.0;
-      draw_view_panel(*trials[col], *obstacles[col], View::top, frame.top, left, top_bottom, l,
-                      label + "top view (x–y)");
-      draw_view_panel(*trials[col], *obstacles[col], View::side, frame.side, left, side_bottom, l,
+    for (std::size_t col = 0; col < columns.size(); ++col) {
+      const PathColumn& c = columns[col];
+      const std::string label = c.label + (c.trial->title.empty() ? "" : plain_text(c.trial->title) + ": ");
+      const double left = 140 + static_cast<double>(col) * Fig10Layout::kColumnWidth;
+      draw_view_panel(*c.trial, *c.obstacles, View::top, frame.top, left, top_bottom, l, label + "top view (x–y)");
+      draw_view_panel(*c.trial, *c.obstacles, View::side, frame.side, left, side_bottom, l,
                       label + "side view (x–z)");
     }
     draw_fig10_legend(l);
-  });
+  }, png);
 }
 
 }  // namespace haptel::study

@@ -50,4 +50,16 @@ struct FigObstacle {
 void write_fig10(const Fig10Trial& soft, const Fig10Trial& hard, const std::vector<FigObstacle>& obstacles_soft,
                  const std::vector<FigObstacle>& obstacles_hard, const std::string& dir);
 
+// One column of a path figure: a trial and the obstacles of its scene, its panels' titles starting with
+// `label` (e.g. "(a) ").
+struct PathColumn {
+  const Fig10Trial* trial;
+  const std::vector<FigObstacle>* obstacles;
+  std::string label;
+};
+
+// Fig. 10's drawing for any number of trials side by side: dir/stem.svg (and .png when `png`).
+void write_path_figure(const std::vector<PathColumn>& columns, const std::string& dir, const std::string& stem,
+                       bool png);
+
 }  // namespace haptel::study
