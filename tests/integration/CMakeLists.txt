@@ -17,3 +17,7 @@ haptel_add_test(golden_log_test SOURCES golden_log_test.cpp LIBRARIES haptel_tes
 add_dependencies(golden_log_test haptel fake_backend bullet_backend haptic_virtual haptel_input_recorded
   haptel_input_operator)
 target_compile_definitions(golden_log_test PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>" HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+haptel_add_test(test_fig6_trial SOURCES test_fig6_trial.cpp LIBRARIES haptel_test_support ${OpenCV_LIBS})
+add_dependencies(test_fig6_trial haptel bullet_backend haptic_virtual haptel_input_recorded)
+target_compile_definitions(test_fig6_trial PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>" HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,10 +1,12 @@
-// haptel report DIR: a human-readable report of a trial's summary.json.
+// haptel report DIR [--html] [--png]: a trial's report: its summary.json as text, and with --html the
+// self-contained page with its figures (report/html_report.hpp).
 #include <cstdio>
 #include <fstream>
 #include <string>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "report/html_report.hpp"
 
 namespace {
 
@@ -66,10 +68,17 @@ std::string report_text(const nlohmann::json& s, const std::string& dir) {
 }
 
 void add_report(CLI::App& app) {
-  auto dir = std::make_shared<std::string>();
+  struct Args {
+    std::string dir;
+    bool html = false, png = false;
+  };
+  auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("report", "Print the report of a trial output folder (its summary.json)");
-  cmd->add_option("dir", *dir, "Trial output folder (haptel run --out DIR)")->required();
-  cmd->callback([dir] {
+  cmd->add_option("dir", args->dir, "Trial output folder (haptel run --out DIR)")->required();
+  cmd->add_flag("--html", args->html, "Also write DIR/report.html: the summary, its plots and the path (self-contained)");
+  cmd->add_flag("--png", args->png, "Also write the report's figures as PNG files (implies --html)");
+  cmd->callback([args] {
+    const auto dir = std::make_shared<std::string>(args->dir);
     const std::string path = *dir + "/summary.json";
     std::ifstream in(path);
     if (!in) throw haptel::app::Exit(2, path + ": cannot read");
@@ -86,6 +95,12 @@ void add_report(CLI::App& app) {
       throw haptel::app::Exit(2, path + ": not a haptel trial summary (" + e.what() + ")");
     }
     std::fputs(text.c_str(), stdout);
+    if (!args->html && !args->png) return;
+    try {
+      std::printf("\n  report            %s\n", haptel::report::write_html_report(*dir, args->png).c_str());
+    } catch (const haptel::report::ReportError& e) {
+      throw haptel::app::Exit(2, e.what());
+    }
   });
 }
 

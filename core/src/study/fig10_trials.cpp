@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "log/log_reader.hpp"
 #include "loop/runtime.hpp"
 #include "study/study_spec.hpp"
 
@@ -38,31 +39,26 @@ int representative_trial(const std::vector<TrialRecord>& trials, const std::stri
 Fig10Trial fig10_trial_from_log(const std::string& log_path, const std::string& title) {
   Fig10Trial out;
   out.title = title;
-  std::ifstream in(log_path);
-  std::string line;
-  if (!std::getline(in, line)) throw StudyError(log_path + ": empty or missing");
-  std::map<std::string, std::size_t> col;
-  {
-    std::stringstream ss(line);
-    std::string name;
-    for (std::size_t i = 0; std::getline(ss, name, ','); ++i) col[name] = i;
+  log::LogTable log;
+  try {
+    log = log::read_log_csv(log_path);
+  } catch (const log::LogReadError& e) {
+    throw StudyError(e.what());
   }
-  for (const char* need : {"E_x", "E_y", "E_z", "fa_on", "ua_on"})
-    if (!col.count(need)) throw StudyError(log_path + ": no column " + need);
+  const auto& x = log.column("E_x");
+  const auto& y = log.column("E_y");
+  const auto& z = log.column("E_z");
+  const auto& fa_on = log.column("fa_on");
+  const auto& ua_on = log.column("ua_on");
   std::size_t row = 0;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (cells.size() <= std::max({col["E_x"], col["E_z"], col["ua_on"], col["fa_on"]})) break;  // torn last row
-    if (cells[col["E_x"]].empty()) continue;
-    const std::array<double, 3> p{std::stod(cells[col["E_x"]]), std::stod(cells[col["E_y"]]), std::stod(cells[col["E_z"]])};
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    if (std::isnan(x[k])) continue;
+    const std::array<double, 3> p{x[k], y[k], z[k]};
     if (row++ % 4 == 0) out.path_B.push_back(p);
     // One mark per 10 rows a channel is on: where the robot was while that armband vibrated.
     if (row % 10 == 0) {
-      if (cells[col["fa_on"]] == "1") out.contacts.push_back({p, 1});
-      if (cells[col["ua_on"]] == "1") out.contacts.push_back({p, 2});
+      if (fa_on[k] == 1.0) out.contacts.push_back({p, 1});
+      if (ua_on[k] == 1.0) out.contacts.push_back({p, 2});
     }
   }
   return out;
@@ -97,8 +93,6 @@ std::vector<FigObstacle> obstacles_of_scene(const std::string& scene_path) {
   return out;
 }
 
-namespace {
-// The trial's scene, as its summary.json records the effective config.
 std::string scene_of_trial(const fs::path& trial_dir) {
   std::ifstream in(trial_dir / "summary.json");
   const auto j = nlohmann::json::parse(in);
@@ -109,7 +103,6 @@ std::string scene_of_trial(const fs::path& trial_dir) {
   const fs::path config_dir = fs::path(j.value("config_file", std::string())).parent_path();
   return fs::exists(config_dir / scene) ? (config_dir / scene).string() : (fs::path(loop::asset_dir()) / scene).string();
 }
-}  // namespace
 
 void write_fig10_of_study(const std::string& dir, const std::vector<TrialRecord>& trials) {
   Fig10Trial trial[2];

@@ -3,6 +3,7 @@
 // its hand path and armband contacts from log.csv, and the obstacles of its scene file.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@ int representative_trial(const std::vector<TrialRecord>& trials, const std::stri
 Fig10Trial fig10_trial_from_log(const std::string& log_path, const std::string& title);
 // The scene's objects but the table and the target (the scene file the trial's summary.json names).
 std::vector<FigObstacle> obstacles_of_scene(const std::string& scene_path);
+// The scene file of a finished trial, as its summary.json records the effective config ("" for none).
+std::string scene_of_trial(const std::filesystem::path& trial_dir);
 // Writes fig10.svg/png of a study folder; draws an empty panel for an environment without trials.
 void write_fig10_of_study(const std::string& dir, const std::vector<TrialRecord>& trials);
 

@@ -311,7 +311,8 @@ struct Fig10Layout {
 
 Fig10Layout fig10_layout(const Frame& f, std::size_t columns) {
   Fig10Layout l;
-  l.width = Fig10Layout::kColumnWidth * static_cast<PLINT>(std::max<std::size_t>(columns, 1));
+  // One column gets room for its legend beside the panel's width.
+  l.width = columns <= 1 ? 1000 : Fig10Layout::kColumnWidth * static_cast<PLINT>(columns);
   const double margins = Fig10Layout::kLegend + 2 * (Fig10Layout::kBelow + Fig10Layout::kAbove) + 20;
   const double tall = (f.top.y1 - f.top.y0) + (f.side.y1 - f.side.y0);
   l.scale = Fig10Layout::kColumn / (f.top.x1 - f.top.x0);
@@ -380,8 +381,11 @@ void draw_fig10_legend(const Fig10Layout& l) {
       {LegendEntry::box, kSoftFill, "", "soft obstacle"},
       {LegendEntry::box, kHardFill, "", "hard obstacle"},
   }};
+  // Three columns of two on a page of two or more trial columns; two of three on a page of one.
+  const bool narrow = l.width < 2 * Fig10Layout::kColumnWidth;
   for (std::size_t i = 0; i < entries.size(); ++i) {
-    const double x = std::array{0.07, 0.30, 0.72}[i / 2], y = i % 2 == 0 ? 0.62 : 0.28;
+    const double x = narrow ? std::array{0.05, 0.50}[i / 3] : std::array{0.07, 0.30, 0.72}[i / 2];
+    const double y = narrow ? std::array{0.80, 0.50, 0.20}[i % 3] : (i % 2 == 0 ? 0.62 : 0.28);
     draw_legend_sample(entries[i], x, y);
     plcol0(kBlack);
     plptex(x + 0.045, y, 1, 0, 0, entries[i].text);
