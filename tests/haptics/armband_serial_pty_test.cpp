@@ -16,7 +16,7 @@
 #include <mutex>
 #include <thread>
 
-#include "haptic_plugin.hpp"
+#include "plugin_harness.hpp"
 #include "wire_format.h"
 #include "pty_pair.hpp"
 
@@ -24,10 +24,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using haptel::test::Bytes;
-using haptel::test::HapticInstance;
-using haptel::test::HapticLibrary;
+using haptel_test::HapticInstance;
+using haptel_test::HapticLibrary;
 using haptel::test::PtyPair;
-using haptel::test::RecordingHost;
+using haptel_test::TestHost;
 using namespace std::chrono_literals;
 
 const HapticLibrary& library() {
@@ -104,7 +104,7 @@ TEST(ArmbandSerial, DescriptorDeclaresTheDocumentedParameters) {
 }
 
 TEST(ArmbandSerial, BadParametersAreRefusedWithTheFieldAndTheExpectation) {
-  RecordingHost host;
+  TestHost host;
   struct Case {
     std::map<std::string, std::string> params;
     std::string needle;
@@ -125,7 +125,7 @@ TEST(ArmbandSerial, BadParametersAreRefusedWithTheFieldAndTheExpectation) {
 }
 
 TEST(ArmbandSerial, SitesFollowTheConfiguredPortsAndPeriod) {
-  RecordingHost host;
+  TestHost host;
   {
     HapticInstance dut(library(), host, {{"upper_arm_port", "/dev/null"}, {"period_s", "0.05"}});
     ASSERT_TRUE(dut.ok()) << dut.create_error();
@@ -147,7 +147,7 @@ TEST(ArmbandSerial, SitesFollowTheConfiguredPortsAndPeriod) {
 }
 
 TEST(ArmbandSerial, FramedBytesOnTheWireAndZeroPacketAtStop) {
-  RecordingHost host;
+  TestHost host;
   PtyPair fa, ua;
   HapticInstance dut(library(), host, {{"forearm_port", fa.slave_path()}, {"upper_arm_port", ua.slave_path()}});
   ASSERT_TRUE(dut.ok()) << dut.create_error();
@@ -173,7 +173,7 @@ TEST(ArmbandSerial, FramedBytesOnTheWireAndZeroPacketAtStop) {
 }
 
 TEST(ArmbandSerial, PaperFormatIsExactlyFourBytesPerPacket) {
-  RecordingHost host;
+  TestHost host;
   PtyPair fa;
   HapticInstance dut(library(), host, {{"forearm_port", fa.slave_path()}, {"format", "paper"}});
   ASSERT_TRUE(dut.ok()) << dut.create_error();
@@ -189,7 +189,7 @@ TEST(ArmbandSerial, PaperFormatIsExactlyFourBytesPerPacket) {
 }
 
 TEST(ArmbandSerial, DestroyWithoutStopStillSendsTheZeroPacket) {
-  RecordingHost host;
+  TestHost host;
   PtyPair fa;
   {
     HapticInstance dut(library(), host, {{"forearm_port", fa.slave_path()}, {"format", "paper"}});
@@ -201,7 +201,7 @@ TEST(ArmbandSerial, DestroyWithoutStopStillSendsTheZeroPacket) {
 }
 
 TEST(ArmbandSerial, WriteOutsideStartStopAndBadArgumentsAreRefused) {
-  RecordingHost host;
+  TestHost host;
   PtyPair fa;
   HapticInstance dut(library(), host, {{"forearm_port", fa.slave_path()}});
   EXPECT_EQ(dut.write(0, 0, {1, 1, 1, 1}), HAPTEL_E_STATE);
@@ -219,7 +219,7 @@ TEST(ArmbandSerial, WriteOutsideStartStopAndBadArgumentsAreRefused) {
 // as a new device node at the same path. The port path is a symlink that the test removes and re-points
 // to a fresh pty.
 TEST(ArmbandSerial, RecoversWhenThePortDisappearsAndComesBack) {
-  RecordingHost host;
+  TestHost host;
   const fs::path dir = fs::temp_directory_path() / ("haptel_armband_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path link = dir / "rfcomm0";
@@ -263,7 +263,7 @@ TEST(ArmbandSerial, RecoversWhenThePortDisappearsAndComesBack) {
 // The far end stops reading (a stalled Bluetooth link): the pty's buffer is filled to the brim, so the
 // plug-in's writes hit EAGAIN. write() must keep returning at once; only the newest frame matters.
 TEST(ArmbandSerial, WriteNeverBlocksWhenTheFarEndDoesNotRead) {
-  RecordingHost host;
+  TestHost host;
   PtyPair fa;
   HapticInstance dut(library(), host, {{"forearm_port", fa.slave_path()}});
   ASSERT_TRUE(dut.ok()) << dut.create_error();
@@ -317,7 +317,7 @@ TEST(ArmbandSerial, WriteNeverBlocksWhenTheFarEndDoesNotRead) {
 
 // The far end never reads even at stop: stop() still returns (bounded flush) and says so once.
 TEST(ArmbandSerial, StopReturnsAndWarnsWhenTheZeroPacketCannotBeDelivered) {
-  RecordingHost host;
+  TestHost host;
   PtyPair fa;
   HapticInstance dut(library(), host, {{"forearm_port", fa.slave_path()}});
   ASSERT_EQ(dut.start(), HAPTEL_OK);

@@ -12,16 +12,16 @@
 #include <string>
 
 #include "armband_display.hpp"
-#include "haptic_plugin.hpp"
+#include "plugin_harness.hpp"
 #include "pty_pair.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using haptel::test::HapticInstance;
-using haptel::test::HapticLibrary;
+using haptel_test::HapticInstance;
+using haptel_test::HapticLibrary;
 using haptel::test::PtyPair;
-using haptel::test::RecordingHost;
+using haptel_test::TestHost;
 using namespace std::chrono_literals;
 
 const HapticLibrary& library() {
@@ -48,7 +48,7 @@ std::string read_file(const fs::path& p) {
 
 TEST(VirtualArmband, TwoInstancesOfOneTrialWriteTwoFiles) {
   TempDir dir("haptel_virtual_two");
-  RecordingHost host;
+  TestHost host;
   host.set_out_dir(dir.path.string());
   {
     HapticInstance a(library(), host, {{"display", "off"}});
@@ -72,7 +72,7 @@ TEST(VirtualArmband, TwoInstancesOfOneTrialWriteTwoFiles) {
 
 TEST(VirtualArmband, RecordsEveryFrameWithItsTimeAndZerosAtStop) {
   TempDir dir("haptel_virtual_csv");
-  RecordingHost host;
+  TestHost host;
   host.set_out_dir(dir.path.string());
   HapticInstance dut(library(), host, {{"display", "off"}});
   ASSERT_TRUE(dut.ok()) << dut.create_error();
@@ -94,7 +94,7 @@ TEST(VirtualArmband, RecordsEveryFrameWithItsTimeAndZerosAtStop) {
 
 TEST(VirtualArmband, WritesNoFileWithoutOutDirOrWhenCsvIsOff) {
   TempDir dir("haptel_virtual_nocsv");
-  RecordingHost host;  // out_dir ""
+  TestHost host;  // out_dir ""
   {
     HapticInstance dut(library(), host, {{"display", "off"}});
     ASSERT_EQ(dut.start(), HAPTEL_OK);
@@ -112,7 +112,7 @@ TEST(VirtualArmband, WritesNoFileWithoutOutDirOrWhenCsvIsOff) {
 }
 
 TEST(VirtualArmband, HasTwoFourMotorSitesAtTheConfiguredPeriod) {
-  RecordingHost host;
+  TestHost host;
   HapticInstance dflt(library(), host, {});
   ASSERT_TRUE(dflt.ok()) << dflt.create_error();
   const auto sites = dflt.sites();
@@ -128,7 +128,7 @@ TEST(VirtualArmband, HasTwoFourMotorSitesAtTheConfiguredPeriod) {
 }
 
 TEST(VirtualArmband, BadParametersAndCallsAreRefused) {
-  RecordingHost host;
+  TestHost host;
   HapticInstance bad_display(library(), host, {{"display", "yes"}});
   EXPECT_EQ(bad_display.create_status(), HAPTEL_E_CONFIG);
   EXPECT_NE(bad_display.create_error().find("display: expected auto, on or off, got 'yes'"), std::string::npos);
@@ -187,7 +187,7 @@ TEST(VirtualArmbandDisplay, AutoShowsLiveBarsInARealtimeTerminalRun) {
   std::string shown;
   {
     StdoutOnPty term;
-    RecordingHost host;
+    TestHost host;
     host.set_realtime(true);
     HapticInstance dut(library(), host, {});
     ASSERT_TRUE(dut.ok()) << dut.create_error();
@@ -211,7 +211,7 @@ TEST(VirtualArmbandDisplay, AutoStaysQuietInFastRuns) {
   std::string shown;
   {
     StdoutOnPty term;
-    RecordingHost host;  // realtime = 0
+    TestHost host;  // realtime = 0
     HapticInstance dut(library(), host, {});
     ASSERT_EQ(dut.start(), HAPTEL_OK);
     ASSERT_EQ(dut.write(0, 0, {1, 1, 1, 1}), HAPTEL_OK);

@@ -18,14 +18,14 @@ haptel_add_test(test_input_recording SOURCES test_recording.cpp
   LIBRARIES haptel_recording nlohmann_json::nlohmann_json)
 
 haptel_add_test(test_input_recorded_plugin SOURCES test_recorded_plugin.cpp
-  LIBRARIES haptel_recording haptel::sdk nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  LIBRARIES haptel_recording haptel::sdk haptel_test_support nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(test_input_recorded_plugin PRIVATE
   HAPTEL_RECORDED_PLUGIN="$<TARGET_FILE:haptel_input_recorded>"
   HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_input_recorded_plugin haptel_input_recorded)
 
 haptel_add_test(test_input_leap_plugin SOURCES test_leap_plugin.cpp
-  LIBRARIES haptel_leap_emulator haptel::sdk nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  LIBRARIES haptel_leap_emulator haptel::sdk haptel_test_support nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(test_input_leap_plugin PRIVATE HAPTEL_LEAP_PLUGIN="$<TARGET_FILE:haptel_input_leap>")
 add_dependencies(test_input_leap_plugin haptel_input_leap)
 
@@ -43,7 +43,7 @@ set_target_properties(fake_leapc PROPERTIES OUTPUT_NAME LeapC PREFIX lib CXX_VIS
 haptel_warnings(fake_leapc)
 
 haptel_add_test(test_input_leapc SOURCES test_leapc.cpp
-  LIBRARIES haptel_leap_frame haptel_leap_emulator haptel::sdk ${CMAKE_DL_LIBS})
+  LIBRARIES haptel_leap_frame haptel_leap_emulator haptel::sdk haptel_test_support ${CMAKE_DL_LIBS})
 target_compile_definitions(test_input_leapc PRIVATE
   HAPTEL_LEAP_PLUGIN="$<TARGET_FILE:haptel_input_leap>"
   HAPTEL_FAKE_LEAPC="$<TARGET_FILE:fake_leapc>"

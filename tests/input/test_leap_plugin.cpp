@@ -11,24 +11,24 @@
 #include <numbers>
 #include <regex>
 
-#include "input_plugin.hpp"
+#include "plugin_harness.hpp"
 #include "leap_emulator.hpp"
 #include "leap_test_frames.hpp"
 #include "temp_file.hpp"
 
 namespace {
 
-using haptel::testing::InputInstance;
-using haptel::testing::InputPluginLibrary;
+using haptel_test::InputInstance;
+using haptel_test::InputLibrary;
 using haptel::testing::LeapEmulator;
 using haptel::testing::LeapEmulatorScript;
-using haptel::testing::LogSink;
+using haptel_test::TestHost;
 using haptel::testing::TestHand;
 using haptel::testing::wait_until;
 using std::numbers::pi;
 
-const InputPluginLibrary& library() {
-  static const InputPluginLibrary lib(HAPTEL_LEAP_PLUGIN);
+const InputLibrary& library() {
+  static const InputLibrary lib(HAPTEL_LEAP_PLUGIN);
   return lib;
 }
 
@@ -87,10 +87,10 @@ TEST(InputLeapPlugin, ParsesEveryServedFrameAndAppliesTheTrackingRules) {
                    haptel::testing::frame_json(6, 6000, {unsure}),            // low confidence
                    haptel::testing::frame_json(7, 7000, {left, bent})};       // both hands: the right one
   LeapEmulator emu(script);
-  LogSink log;
+  TestHost host;
   auto params = params_for(emu);
   params["stale_timeout_s"] = "30";  // frames come only when the test allows them
-  InputInstance in(library(), params, &log);
+  InputInstance in(library(), host, params);
   ASSERT_TRUE(in.ok()) << in.create_error();
   haptel_hand_sample before;
   EXPECT_EQ(in.sample(0, before), HAPTEL_E_STATE);
@@ -117,8 +117,8 @@ TEST(InputLeapPlugin, ParsesEveryServedFrameAndAppliesTheTrackingRules) {
   EXPECT_NEAR(position(s).z(), 0.200, 1e-12);
 
   in.stop();
-  EXPECT_TRUE(log.contains("service 2.3.1+33747 speaks protocol v6")) << log.all();
-  EXPECT_TRUE(log.contains("stopped: connections=1 frames=7 rejected=0 tracked=4")) << log.all();
+  EXPECT_TRUE(host.contains("service 2.3.1+33747 speaks protocol v6")) << host.dump();
+  EXPECT_TRUE(host.contains("stopped: connections=1 frames=7 rejected=0 tracked=4")) << host.dump();
 }
 
 TEST(InputLeapPlugin, PinchClutchAndRecording) {
@@ -154,10 +154,10 @@ TEST(InputLeapPlugin, DropMidStreamLosesTrackingThenReconnectsAndParsesEveryFram
   script.drop_after = 15;
   script.freeze_after_drop = true;  // the service stays away until the test says so
   LeapEmulator emu(script);
-  LogSink log;
+  TestHost host;
   auto params = params_for(emu);
   params["stale_timeout_s"] = "30";  // so only the disconnection can explain tracking loss
-  InputInstance in(library(), params, &log);
+  InputInstance in(library(), host, params);
   ASSERT_TRUE(in.ok()) << in.create_error();
   in.start();
   ASSERT_TRUE(wait_until([&] { return emu.dropped(); }));
@@ -169,8 +169,8 @@ TEST(InputLeapPlugin, DropMidStreamLosesTrackingThenReconnectsAndParsesEveryFram
   EXPECT_EQ(emu.connections(), 2u);
   EXPECT_EQ(emu.frames_sent(), 40u);
   in.stop();
-  EXPECT_TRUE(log.contains("stopped: connections=2 frames=40 rejected=0 tracked=40")) << log.all();
-  EXPECT_TRUE(log.contains("tracking lost; retrying in")) << log.all();
+  EXPECT_TRUE(host.contains("stopped: connections=2 frames=40 rejected=0 tracked=40")) << host.dump();
+  EXPECT_TRUE(host.contains("tracking lost; retrying in")) << host.dump();
 }
 
 TEST(InputLeapPlugin, StaleFramesLoseTracking) {
@@ -223,13 +223,13 @@ TEST(InputLeapPlugin, NoServiceIsReportedNotFatal) {
   ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
   const int port = ntohs(addr.sin_port);
   ::close(fd);
-  LogSink log;
-  InputInstance in(library(), {{"port", std::to_string(port)}, {"reconnect_min_s", "0.02"}}, &log);
+  TestHost host;
+  InputInstance in(library(), host, {{"port", std::to_string(port)}, {"reconnect_min_s", "0.02"}});
   ASSERT_TRUE(in.ok());
   ASSERT_EQ(in.start(), HAPTEL_OK);
-  ASSERT_TRUE(wait_until([&] { return log.contains("Is the Leap service running?"); })) << log.all();
+  ASSERT_TRUE(wait_until([&] { return host.contains("Is the Leap service running?"); })) << host.dump();
   EXPECT_EQ(sample(in).tracking_valid, 0);
-  EXPECT_THAT(log.all(), ::testing::HasSubstr("ws://127.0.0.1:" + std::to_string(port) + "/v6.json: "));
+  EXPECT_THAT(host.dump(), ::testing::HasSubstr("ws://127.0.0.1:" + std::to_string(port) + "/v6.json: "));
 }
 
 TEST(InputLeapPlugin, BadParametersFailCreate) {

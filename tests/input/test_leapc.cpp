@@ -9,7 +9,7 @@
 #include <haptel/sdk/types.hpp>
 #include <numbers>
 
-#include "input_plugin.hpp"
+#include "plugin_harness.hpp"
 #include "leap_emulator.hpp"
 #include "leapc_abi.hpp"
 #include "leapc_frame.hpp"
@@ -18,9 +18,9 @@
 namespace {
 
 using namespace haptel::leapc;
-using haptel::testing::InputInstance;
-using haptel::testing::InputPluginLibrary;
-using haptel::testing::LogSink;
+using haptel_test::InputInstance;
+using haptel_test::InputLibrary;
+using haptel_test::TestHost;
 using haptel::testing::wait_until;
 using std::numbers::pi;
 
@@ -95,8 +95,8 @@ const FakeLeapC& fake() {
   return f;
 }
 
-const InputPluginLibrary& library() {
-  static const InputPluginLibrary lib(HAPTEL_LEAP_PLUGIN);
+const InputLibrary& library() {
+  static const InputLibrary lib(HAPTEL_LEAP_PLUGIN);
   return lib;
 }
 
@@ -121,14 +121,14 @@ std::map<std::string, std::string> leapc_params() {
 TEST(InputLeapC, PluginReadsThroughLeapCSetsBackgroundPolicyAndSurvivesConnectionLoss) {
   ASSERT_NE(fake().lib, nullptr) << dlerror();
   fake().reset();
-  LogSink log;
+  TestHost host;
   const haptel::testing::TempFile rec("leapc.jsonl", "");
   auto params = leapc_params();
   params["record_to"] = rec.path();
-  InputInstance in(library(), params, &log);
+  InputInstance in(library(), host, params);
   ASSERT_TRUE(in.ok()) << in.create_error();
   ASSERT_EQ(in.start(), HAPTEL_OK);
-  EXPECT_TRUE(log.contains("connecting to LeapC (" HAPTEL_FAKE_LEAPC_DIR "/libLeapC.so)")) << log.all();
+  EXPECT_TRUE(host.contains("connecting to LeapC (" HAPTEL_FAKE_LEAPC_DIR "/libLeapC.so)")) << host.dump();
   fake().event(kEventConnection);
   ASSERT_TRUE(wait_until([] { return fake().policy() == kPolicyBackgroundFrames; }));
   fake().tracking(right_hand_at(10.0f), 1);
@@ -146,7 +146,7 @@ TEST(InputLeapC, PluginReadsThroughLeapCSetsBackgroundPolicyAndSurvivesConnectio
   ASSERT_TRUE(wait_until([&] { return at_x(in, 0.020); }));
   EXPECT_NEAR(sample(in).g_h, pi / 2, 1e-6);
   in.stop();
-  EXPECT_TRUE(log.contains("stopped: connections=2 frames=2 rejected=0 tracked=2")) << log.all();
+  EXPECT_TRUE(host.contains("stopped: connections=2 frames=2 rejected=0 tracked=2")) << host.dump();
 
   // Frames from LeapC are recorded as v6 JSON lines the recorded_poses plug-in plays.
   std::ifstream file(rec.path());
@@ -160,11 +160,12 @@ TEST(InputLeapC, PluginReadsThroughLeapCSetsBackgroundPolicyAndSurvivesConnectio
 TEST(InputLeapC, ServiceNotRunningIsReportedAndRetried) {
   fake().reset();
   fake().fail_polls(kNotAvailable);
-  LogSink log;
-  InputInstance in(library(), leapc_params(), &log);
+  TestHost host;
+  InputInstance in(library(), host, leapc_params());
   ASSERT_TRUE(in.ok()) << in.create_error();
   in.start();
-  ASSERT_TRUE(wait_until([&] { return log.contains("the Ultraleap tracking service is not running"); })) << log.all();
+  ASSERT_TRUE(wait_until([&] { return host.contains("the Ultraleap tracking service is not running"); }))
+      << host.dump();
   EXPECT_EQ(sample(in).tracking_valid, 0);
   fake().fail_polls(kSuccess);
   fake().event(kEventConnection);
@@ -173,11 +174,11 @@ TEST(InputLeapC, ServiceNotRunningIsReportedAndRetried) {
 }
 
 TEST(InputLeapC, AbsentLibraryIsReportedAndAutoFallsBackToTheWebSocket) {
-  LogSink log;
-  InputInstance in(library(), {{"transport", "auto"}, {"leapc_search_path", "/nonexistent/haptel"}}, &log);
+  TestHost host;
+  InputInstance in(library(), host, {{"transport", "auto"}, {"leapc_search_path", "/nonexistent/haptel"}});
   ASSERT_TRUE(in.ok()) << in.create_error();
-  EXPECT_TRUE(log.contains("libLeapC.so not found in /nonexistent/haptel; using the WebSocket protocol instead"))
-      << log.all();
+  EXPECT_TRUE(host.contains("libLeapC.so not found in /nonexistent/haptel; using the WebSocket protocol instead"))
+      << host.dump();
   // And it really speaks WebSocket: against the emulator it tracks.
   haptel::testing::LeapEmulatorScript script;
   script.frames = {R"({"id":1,"timestamp":1,"hands":[{"id":1,"type":"right","palmPosition":[40,200,0],"palmNormal":[0,-1,0],"direction":[0,0,-1]}],"pointables":[{"id":11,"handId":1,"type":1,"dipPosition":[40,200,-70],"btipPosition":[40,200,-90]}]})"};

@@ -11,18 +11,18 @@
 #include <numbers>
 #include <sstream>
 
-#include "input_plugin.hpp"
+#include "plugin_harness.hpp"
 #include "temp_file.hpp"
 
 namespace {
 
-using haptel::testing::InputInstance;
-using haptel::testing::InputPluginLibrary;
+using haptel_test::InputInstance;
+using haptel_test::InputLibrary;
 using haptel::testing::TempFile;
 using std::numbers::pi;
 
-const InputPluginLibrary& library() {
-  static const InputPluginLibrary lib(HAPTEL_RECORDED_PLUGIN);
+const InputLibrary& library() {
+  static const InputLibrary lib(HAPTEL_RECORDED_PLUGIN);
   return lib;
 }
 
@@ -54,7 +54,7 @@ Eigen::Matrix4d expected_pose(double x, double y, double z, double qx, double qy
 }
 
 TEST(InputRecordedPlugin, DescribesItself) {
-  const haptel_descriptor* d = library().descriptor();
+  const haptel_descriptor* d = &library().descriptor();
   EXPECT_STREQ(d->name, "recorded_poses");
   EXPECT_EQ(d->kind, HAPTEL_KIND_INPUT);
   EXPECT_STREQ(d->params[0].key, "file");

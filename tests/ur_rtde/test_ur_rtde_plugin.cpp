@@ -499,8 +499,9 @@ TEST(UrRtdePlugin, ControllerTextMessagesAreLogged) {
   emu.send_text(1, "C204A0: joint 3 overcurrent", "Controller");
   for (int i = 0; i < 10 && !p.logged("joint 3 overcurrent"); ++i) p.read_ok();
   bool as_error = false;
-  for (const auto& l : p.log())
-    if (l.find("joint 3 overcurrent") != std::string::npos) as_error = l.rfind("3 ", 0) == 0 && l.find("Controller") != std::string::npos;
+  for (const auto& l : p.host().lines())
+    if (l.message.find("joint 3 overcurrent") != std::string::npos)
+      as_error = l.level == HAPTEL_LOG_ERROR && l.message.find("Controller") != std::string::npos;
   EXPECT_TRUE(as_error);
 }
 
