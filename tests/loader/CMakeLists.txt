@@ -16,10 +16,10 @@ add_library(example_wrong_abi MODULE bad_abi_major.cpp)
 target_link_libraries(example_wrong_abi PRIVATE haptel::sdk)
 set_target_properties(example_wrong_abi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HAPTEL_PLUGIN_OUTPUT_DIR})
 
-haptel_add_test(loader_test SOURCES loader_test.cpp LIBRARIES haptel_plugin)
-target_compile_definitions(loader_test PRIVATE ${fixture_defs} HAPTEL_FIXTURE_DIR="${fixture_dir}"
+haptel_add_test(test_loader SOURCES test_loader.cpp LIBRARIES haptel_plugin)
+target_compile_definitions(test_loader PRIVATE ${fixture_defs} HAPTEL_FIXTURE_DIR="${fixture_dir}"
   HAPTEL_BUILD_PLUGIN_DIR="${HAPTEL_PLUGIN_OUTPUT_DIR}")
 
 foreach(f IN LISTS fixtures)
-  add_dependencies(loader_test fixture_${f})
+  add_dependencies(test_loader fixture_${f})
 endforeach()

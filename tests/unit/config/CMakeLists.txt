@@ -1,1 +1,1 @@
-haptel_add_test(config_test SOURCES config_test.cpp LIBRARIES haptel_config)
+haptel_add_test(test_config SOURCES test_config.cpp LIBRARIES haptel_config)

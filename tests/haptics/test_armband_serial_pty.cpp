@@ -1,6 +1,6 @@
 // The armband_serial plug-in as the runtime uses it: the real .so through dlopen and the C vtable,
 // writing to real pseudo-terminals. Expected packets were computed independently (see
-// armband_wire_format_test.cpp for the CRC vectors).
+// test_armband_wire_format.cpp for the CRC vectors).
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
