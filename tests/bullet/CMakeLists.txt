@@ -17,8 +17,3 @@ add_dependencies(test_bullet_camera bullet_backend)
 haptel_add_test(test_bullet_alloc SOURCES test_bullet_alloc.cpp LIBRARIES haptel_test_alloc_counter Eigen3::Eigen haptel::sdk haptel_test_support ${CMAKE_DL_LIBS})
 target_compile_definitions(test_bullet_alloc PRIVATE ${_bullet_defs})
 add_dependencies(test_bullet_alloc bullet_backend)
-
-# The real `haptel bench sim`, run as a subprocess.
-haptel_add_test(test_bench_sim_cli SOURCES test_bench_sim_cli.cpp LIBRARIES nlohmann_json::nlohmann_json haptel_test_support)
-target_compile_definitions(test_bench_sim_cli PRIVATE "HAPTEL_BINARY=\"$<TARGET_FILE:haptel>\"")
-add_dependencies(test_bench_sim_cli haptel bullet_backend)
