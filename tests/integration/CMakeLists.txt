@@ -17,3 +17,7 @@ haptel_add_test(test_golden_log SOURCES test_golden_log.cpp LIBRARIES haptel_tes
 add_dependencies(test_golden_log haptel fake_backend bullet_backend haptic_virtual haptel_input_recorded
   haptel_input_operator)
 target_compile_definitions(test_golden_log PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>" HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The Markdown files' map of the tree: every repository path they name exists (reads the source tree).
+haptel_add_test(test_readme_paths SOURCES test_readme_paths.cpp LIBRARIES haptel_test_support)
+target_compile_definitions(test_readme_paths PRIVATE HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
