@@ -1,6 +1,6 @@
 # The benchmark commands and their machinery: the contact benchmark's scoring, its episodes and a small
 # run with the real Bullet plug-in, `haptel bench contacts|merge` and `haptel bench sim` run as a user
-# would. (The cycle benchmark's own cycle is tested with the stages, tests/unit/stages.)
+# would; `haptel bench cycle`'s closed loop and its output.
 set(_urdf "HAPTEL_UR5_URDF=\"${PROJECT_SOURCE_DIR}/assets/urdf/ur5.urdf\"")
 haptel_add_test(test_bench_scoring SOURCES test_bench_scoring.cpp LIBRARIES haptel_bench)
 # Drives the real Bullet plug-in through the loader; the planner test reads the scene format directly.
@@ -15,3 +15,5 @@ haptel_add_test(test_bench_sim_cli SOURCES test_bench_sim_cli.cpp
   LIBRARIES nlohmann_json::nlohmann_json haptel_test_support)
 target_compile_definitions(test_bench_sim_cli PRIVATE "HAPTEL_BINARY=\"$<TARGET_FILE:haptel>\"")
 add_dependencies(test_bench_sim_cli haptel bullet_backend)
+haptel_add_test(test_bench_cycle SOURCES test_bench_cycle.cpp LIBRARIES haptel_bench_cycle haptel_log)
+target_compile_definitions(test_bench_cycle PRIVATE ${_urdf})

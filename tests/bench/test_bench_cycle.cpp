@@ -6,8 +6,8 @@
 #include <sstream>
 #include <thread>
 
-#include "log/machine.hpp"
 #include "bench/cycle_bench.hpp"
+#include "log/machine.hpp"
 
 using haptel::bench::BenchCycleOptions;
 using haptel::bench::print_bench_cycle;
