@@ -1,11 +1,11 @@
 # The `bullet` backend: a simulated UR5 + ATI Gamma + soft hand in a cluttered scene (Bullet 3,
 # double precision). Everything but the plug-in entry point lives in a static library so the tests can
-# also reach the pieces (URDF conversion, scene parsing) directly; the plug-in itself is tested the way
-# the runtime uses it, through dlopen and the C vtable.
+# also reach the pieces (URDF conversion, the world) directly; the plug-in itself is tested the way the
+# runtime uses it, through dlopen and the C vtable. The scene file is read by haptel::scene, the SDK's
+# reader, as any simulation plug-in reads it.
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL GLOBAL)
 
 add_library(haptel_bullet_sim STATIC
-  scene.cpp
   robot_spec.cpp
   soft_hand.cpp
   simulation.cpp
@@ -15,8 +15,8 @@ add_library(haptel_bullet_sim STATIC
   async_camera.cpp)
 target_include_directories(haptel_bullet_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(haptel_bullet_sim
-  PUBLIC haptel::sdk PkgConfig::BULLET Eigen3::Eigen
-  PRIVATE urdfdom::urdfdom_model yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
+  PUBLIC haptel::sdk haptel::scene PkgConfig::BULLET Eigen3::Eigen
+  PRIVATE urdfdom::urdfdom_model Threads::Threads ${CMAKE_DL_LIBS})
 # Linked into a MODULE: position-independent and hidden, so the plug-in exports its entry point only.
 set_target_properties(haptel_bullet_sim PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -20,12 +20,12 @@
 
 #include "arm_servo.hpp"
 #include "backend_config.hpp"
+#include "haptel/scene/scene.hpp"
 #include "haptel/sdk/plugin.hpp"
 #include "joint_friction.hpp"
 #include "noise.hpp"
 #include "protective_stop.hpp"
 #include "robot_spec.hpp"
-#include "scene.hpp"
 #include "simulation.hpp"
 #include "soft_hand.hpp"
 #include "async_camera.hpp"  // the wrist camera: its own thread, its module loaded on demand
@@ -75,7 +75,7 @@ class BulletBackend final : public sdk::Backend {
       build();
     } catch (const RobotError& e) {
       return fail(HAPTEL_E_CONFIG, e.what());
-    } catch (const SceneError& e) {
+    } catch (const scene::SceneError& e) {
       return fail(HAPTEL_E_CONFIG, e.what());
     } catch (const CameraError& e) {
       return fail(HAPTEL_E_CONFIG, std::string("camera: ") + e.what());
@@ -224,9 +224,9 @@ class BulletBackend final : public sdk::Backend {
     std::string scene_file = host_.scene_path();
     if (!cfg_.scene_param.empty()) {
       scene_file = resolve_file(cfg_.scene_param, {host_scene.parent_path(), asset_dir / "scenes", asset_dir});
-      if (scene_file.empty()) throw SceneError("scene: file '" + cfg_.scene_param + "' not found");
+      if (scene_file.empty()) throw scene::SceneError("scene: file '" + cfg_.scene_param + "' not found");
     }
-    Scene scene = scene_file.empty() ? empty_scene() : load_scene(scene_file);
+    scene::Scene scene = scene_file.empty() ? scene::empty_scene() : scene::load_scene(scene_file);
 
     RobotSpec spec = load_urdf(urdf);
     if (spec.arm_joints.size() != 6)

@@ -102,16 +102,16 @@ std::unique_ptr<btCollisionShape> make_shape(CollisionPrimitive::Kind kind, cons
   return s;
 }
 
-CollisionPrimitive::Kind primitive_of(Shape s) {
+CollisionPrimitive::Kind primitive_of(scene::Shape s) {
   switch (s) {
-    case Shape::Box: return CollisionPrimitive::Box;
-    case Shape::Cylinder: return CollisionPrimitive::Cylinder;
-    case Shape::Sphere: return CollisionPrimitive::Sphere;
+    case scene::Shape::Box: return CollisionPrimitive::Box;
+    case scene::Shape::Cylinder: return CollisionPrimitive::Cylinder;
+    case scene::Shape::Sphere: return CollisionPrimitive::Sphere;
   }
   return CollisionPrimitive::Box;
 }
 
-void apply_material(btCollisionObject& co, const Material& m) {
+void apply_material(btCollisionObject& co, const scene::Material& m) {
   co.setFriction(m.friction);
   co.setRestitution(m.restitution);
   if (m.contact_stiffness > 0.0) co.setContactStiffnessAndDamping(m.contact_stiffness, m.contact_damping);
@@ -180,7 +180,7 @@ struct Simulation::Impl {
   }
 };
 
-Simulation::Simulation(RobotSpec spec, SoftHandLayout hand, Scene scene, const SimSettings& settings)
+Simulation::Simulation(RobotSpec spec, SoftHandLayout hand, scene::Scene scene, const SimSettings& settings)
     : spec_(std::move(spec)), hand_(std::move(hand)), scene_(std::move(scene)), settings_(settings), impl_(std::make_unique<Impl>()) {
   sensor_body_ = spec_.find("ft_sensor");
   flange_body_ = spec_.find("tool0");
@@ -189,7 +189,10 @@ Simulation::Simulation(RobotSpec spec, SoftHandLayout hand, Scene scene, const S
     throw RobotError("the URDF must have a fixed joint ft_sensor → hand: the wrist sensor is read on it");
   for (const auto& f : scene_.forces) {
     const int b = spec_.find(f.link);
-    if (b < 0) throw SceneError(scene_.file + ":" + std::to_string(f.line) + ": forces.link: no robot link named '" + f.link + "'");
+    if (b < 0) {
+      throw scene::SceneError(scene_.file + ":" + std::to_string(f.line) + ": forces.link: no robot link named '" +
+                              f.link + "'");
+    }
     scripted_.push_back({b, &f});
   }
   if (!scene_.target.empty()) {
@@ -386,7 +389,7 @@ void Simulation::build_robot() {
 
 void Simulation::build_scene() {
   Impl& w = *impl_;
-  auto make = [&](const SceneObject& o, int index, bool is_table) {
+  auto make = [&](const scene::SceneObject& o, int index, bool is_table) {
     Impl::Object out;
     auto shape = make_shape(primitive_of(o.shape), o.size);
     if (o.is_static) {
@@ -401,7 +404,7 @@ void Simulation::build_scene() {
       btRigidBody::btRigidBodyConstructionInfo ci(o.mass_kg, out.motion.get(), shape.get(), inertia);
       out.co = std::make_unique<btRigidBody>(ci);
       // Balls and lying cylinders come to rest instead of rolling for ever.
-      out.co->setRollingFriction(o.shape == Shape::Box ? 0.0 : 0.002);
+      out.co->setRollingFriction(o.shape == scene::Shape::Box ? 0.0 : 0.002);
       out.co->setSpinningFriction(0.002);
     }
     apply_material(*out.co, o.material);
@@ -541,7 +544,7 @@ int Simulation::awake_objects() const {
 
 double Simulation::target_height_above_table() const {
   if (target_ < 0) return 0.0;
-  const SceneObject& o = scene_.objects[static_cast<std::size_t>(target_)];
+  const scene::SceneObject& o = scene_.objects[static_cast<std::size_t>(target_)];
   return o.bottom_z(T_B_object(target_)) - scene_.table_top_z();
 }
 
@@ -762,7 +765,7 @@ void Simulation::drawables(std::vector<Drawable>& out) const {
     const Eigen::Isometry3d T = T_B_L(static_cast<int>(i));
     for (const auto& s : b.shapes) out.push_back({s.kind, s.size, T * s.T_L_G, b.colour});
   }
-  auto add = [&](const SceneObject& o, int index) {
+  auto add = [&](const scene::SceneObject& o, int index) {
     const auto c = o.colour;
     out.push_back({primitive_of(o.shape), o.size, T_B_object(index),
                    {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])}});

@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "haptel/scene/scene.hpp"
 #include "robot_spec.hpp"
-#include "scene.hpp"
 #include "soft_hand.hpp"
 
 namespace haptel::bullet {
@@ -56,14 +56,14 @@ class Simulation {
   static constexpr int kTable = -2;
   static constexpr int kScripted = -3;
 
-  // Builds the world. Throws RobotError / SceneError for a scripted force on an unknown link.
-  Simulation(RobotSpec spec, SoftHandLayout hand, Scene scene, const SimSettings& settings);
+  // Builds the world. Throws RobotError / scene::SceneError for a scripted force on an unknown link.
+  Simulation(RobotSpec spec, SoftHandLayout hand, scene::Scene scene, const SimSettings& settings);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
   const RobotSpec& spec() const { return spec_; }
-  const Scene& scene() const { return scene_; }
+  const scene::Scene& scene() const { return scene_; }
   const SoftHandLayout& hand() const { return hand_; }
   double dt() const { return settings_.dt; }
   int n_arm() const { return static_cast<int>(spec_.arm_joints.size()); }
@@ -137,7 +137,7 @@ class Simulation {
 
   RobotSpec spec_;
   SoftHandLayout hand_;
-  Scene scene_;
+  scene::Scene scene_;
   SimSettings settings_;
   std::unique_ptr<Impl> impl_;
   double g_r_ = 0.0;
@@ -152,7 +152,7 @@ class Simulation {
   Eigen::Vector3d f_ee_B_ = Eigen::Vector3d::Zero();
   struct ResolvedForce {
     int body;
-    const ScriptedForce* force;
+    const scene::ScriptedForce* force;
   };
   std::vector<ResolvedForce> scripted_;
 };

@@ -1,5 +1,5 @@
 # Bullet backend tests. The plug-in is driven through dlopen and its C vtable (as the runtime does);
-# the URDF conversion and the scene parser are also checked directly through the backend's library.
+# the URDF conversion and the world are also checked directly through the backend's library.
 set(_bullet_defs "HAPTEL_BULLET_PLUGIN=\"$<TARGET_FILE:bullet_backend>\"" "HAPTEL_ASSET_DIR=\"${PROJECT_SOURCE_DIR}/assets\"")
 
 haptel_add_test(test_bullet_plugin SOURCES test_bullet_plugin.cpp LIBRARIES urdfdom::urdfdom_model Eigen3::Eigen haptel::sdk haptel_test_support ${CMAKE_DL_LIBS})

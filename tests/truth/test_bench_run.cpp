@@ -11,8 +11,8 @@
 
 #include "bench/contact_bench.hpp"
 #include "bench/episode_plan.hpp"
+#include "haptel/scene/scene.hpp"
 #include "model/robot_model.hpp"
-#include "scene.hpp"
 #include "truth/contact_world.hpp"
 #include "truth/geometry_sources.hpp"
 
@@ -91,7 +91,7 @@ TEST(EpisodePlanner, PlansAreDeterministicAndWithinTheIssuesRanges) {
       EXPECT_GE(f.end_s - f.start_s, settings.force_duration_min_s - 1e-9);
     }
     // The scene file is one the scene reader accepts, with the plan's forces and obstacles.
-    const auto scene = haptel::bullet::parse_scene(scene_yaml(p, table), "episode.yaml");
+    const auto scene = haptel::scene::parse_scene(scene_yaml(p, table), "episode.yaml");
     EXPECT_EQ(scene.forces.size(), p.forces.size());
     EXPECT_EQ(scene.objects.size(), p.obstacles.size());
     for (std::size_t k = 0; k < p.obstacles.size(); ++k) {

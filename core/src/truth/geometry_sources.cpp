@@ -1,7 +1,7 @@
 #include "truth/geometry_sources.hpp"
 
+#include "haptel/scene/scene.hpp"
 #include "model/robot_model.hpp"
-#include "scene.hpp"  // backends/bullet/scene.hpp through haptel_scene (temporary home, see its CMakeLists)
 
 namespace haptel::truth {
 
@@ -15,27 +15,29 @@ std::vector<RobotShape> robot_shapes_from_urdf(const std::string& urdf_path,
 }
 
 std::vector<SceneShape> scene_shapes_from_file(const std::string& scene_path, std::string* target) {
-  bullet::Scene scene;
+  scene::Scene file;
   try {
-    scene = scene_path.empty() ? bullet::empty_scene() : bullet::load_scene(scene_path);
-  } catch (const bullet::SceneError& e) {
+    file = scene_path.empty() ? scene::empty_scene() : scene::load_scene(scene_path);
+  } catch (const scene::SceneError& e) {
     throw TruthError(e.what());
   }
-  auto convert = [](const bullet::SceneObject& o) {
+  auto convert = [](const scene::SceneObject& o) {
     SceneShape s;
     s.name = o.name;
     s.T_B_O = o.T_B_O;
     switch (o.shape) {
-      case bullet::Shape::Box: s.primitive = {Primitive::Box, o.size}; break;
-      case bullet::Shape::Cylinder: s.primitive = {Primitive::Cylinder, Eigen::Vector3d(o.size.x(), o.size.y(), 0.0)}; break;
-      case bullet::Shape::Sphere: s.primitive = {Primitive::Sphere, Eigen::Vector3d(o.size.x(), 0.0, 0.0)}; break;
+      case scene::Shape::Box: s.primitive = {Primitive::Box, o.size}; break;
+      case scene::Shape::Cylinder:
+        s.primitive = {Primitive::Cylinder, Eigen::Vector3d(o.size.x(), o.size.y(), 0.0)};
+        break;
+      case scene::Shape::Sphere: s.primitive = {Primitive::Sphere, Eigen::Vector3d(o.size.x(), 0.0, 0.0)}; break;
     }
     return s;
   };
-  if (target) *target = scene.target;
+  if (target) *target = file.target;
   std::vector<SceneShape> shapes;
-  shapes.push_back(convert(scene.table));
-  for (const auto& o : scene.objects) shapes.push_back(convert(o));
+  shapes.push_back(convert(file.table));
+  for (const auto& o : file.objects) shapes.push_back(convert(o));
   return shapes;
 }
 

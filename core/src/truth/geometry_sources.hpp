@@ -1,6 +1,6 @@
 // Where the ground truth's geometry comes from: the robot's URDF collision elements (read with urdfdom,
 // the same file the robot model and the Bullet backend load) and the scene file's table and objects
-// (the scene reader the Bullet backend uses, so both see the same world).
+// (haptel::scene, the reader the simulation backends use too, so they all see the same world).
 #pragma once
 
 #include <string>

@@ -1,11 +1,18 @@
-// The scene a simulated trial runs in, as read from a YAML file in assets/scenes/ (format documented in
-// assets/scenes/README.md): the table, the obstacles, the target ball, the robot's start pose and
-// scripted external forces. Plain data, no Bullet types, so other consumers (FCL ground truth, docs
-// tools) could read the same file the same way.
+// haptel scene files: the reader of the world a simulated trial runs in (assets/scenes/*.yaml, format
+// documented in assets/scenes/README.md): the table, the obstacles, the target ball, the robot's start
+// pose and scripted external forces.
+//
+// One reader for everyone who needs the world: the core's FCL ground truth, the Bullet backend, and any
+// simulation plug-in built out of tree, so they all see the same objects at the same poses and refuse a
+// bad file with the same message. Installed with the SDK as the static library haptel::scene
+// (find_package(haptel), target_link_libraries(my_plugin PRIVATE haptel::scene)); it links yaml-cpp.
+// Plain data, no physics engine's types. A public, installed header: part of the SDK's versioned contract,
+// like the ABI headers.
 //
 // Frames: every pose and force is given in B, the robot base frame (`base_link`: z up, origin on the
-// base's mounting face). The table top is where the robot base stands.
-#pragma once
+// base's mounting face). The table top is where the robot base stands. Units SI.
+#ifndef HAPTEL_SCENE_SCENE_HPP
+#define HAPTEL_SCENE_SCENE_HPP
 
 #include <Eigen/Geometry>
 #include <array>
@@ -14,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace haptel::bullet {
+namespace haptel::scene {
 
 // A scene file problem: the message names the file, the line and the field, and what was expected.
 struct SceneError : std::runtime_error {
@@ -88,4 +95,6 @@ Scene parse_scene(const std::string& yaml_text, const std::string& file);
 // The scene used when none is configured: the table alone, no task.
 Scene empty_scene();
 
-}  // namespace haptel::bullet
+}  // namespace haptel::scene
+
+#endif  // HAPTEL_SCENE_SCENE_HPP

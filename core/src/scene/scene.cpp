@@ -1,6 +1,6 @@
 // YAML → Scene. Every field is checked where it is read, and every message says file:line, the field's
 // path (objects[2].size) and what was expected, so a typo in a scene never becomes a silent default.
-#include "scene.hpp"
+#include "haptel/scene/scene.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,7 +9,7 @@
 #include <set>
 #include <sstream>
 
-namespace haptel::bullet {
+namespace haptel::scene {
 
 namespace {
 
@@ -353,4 +353,4 @@ Scene load_scene(const std::string& path) {
   return parse_scene(ss.str(), path);
 }
 
-}  // namespace haptel::bullet
+}  // namespace haptel::scene
