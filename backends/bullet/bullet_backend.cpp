@@ -22,8 +22,8 @@
 #include "backend_config.hpp"
 #include "haptel/scene/scene.hpp"
 #include "haptel/sdk/plugin.hpp"
+#include "haptel/sdk/random.hpp"
 #include "joint_friction.hpp"
-#include "noise.hpp"
 #include "protective_stop.hpp"
 #include "robot_spec.hpp"
 #include "simulation.hpp"
@@ -434,7 +434,7 @@ class BulletBackend final : public sdk::Backend {
 
   sdk::Host host_;
   BackendConfig cfg_;
-  Noise noise_q_, noise_i_, noise_w_;
+  sdk::Xoshiro256ss noise_q_, noise_i_, noise_w_;  // q and q̇, currents, wrist wrench: one stream each
   int64_t dt_ns_ = 1000000;
   int substeps_ = 8;
   int sensor_every_ = 1;

@@ -1,6 +1,7 @@
-// Episode planning for the contact benchmark. Randomness comes from a counter-based generator seeded by
-// (seed, index), with our own uniform mapping (not std:: distributions, whose output is
-// implementation-defined), so a plan is the same on every machine and in every shard.
+// Episode planning for the contact benchmark. Randomness comes from the SDK's generator
+// (haptel/sdk/random.hpp) seeded by (seed, index), with our own uniform mapping (not std::
+// distributions, whose output is implementation-defined), so a plan is the same on every machine and in
+// every shard.
 #include "bench/episode_plan.hpp"
 
 #include <Eigen/SVD>
@@ -10,6 +11,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "haptel/sdk/random.hpp"
 #include "truth/contact_world.hpp"
 
 namespace haptel::bench {
@@ -18,31 +20,15 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-uint64_t splitmix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+using sdk::splitmix64;
 
-// xoshiro256** seeded through splitmix64.
+// The SDK's xoshiro256** with the draws a plan needs.
 class Rng {
  public:
-  explicit Rng(uint64_t seed) {
-    for (auto& s : s_) s = seed = splitmix64(seed);
-  }
-  uint64_t next() {
-    const uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  // Seeded by chaining splitmix64 (each state word the hash of the one before), not by the generator's
+  // own seeding: every plan drawn so far, and the benchmark figures measured on them, came from this state.
+  explicit Rng(uint64_t seed) : gen_(chained_state(seed)) {}
+  double uniform() { return gen_.uniform(); }  // [0, 1)
   double uniform(double a, double b) { return a + (b - a) * uniform(); }
   int below(int n) { return static_cast<int>(uniform() * n) % n; }
   bool chance(double p) { return uniform() < p; }
@@ -63,8 +49,12 @@ class Rng {
   }
 
  private:
-  static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  uint64_t s_[4];
+  static sdk::Xoshiro256ss::State chained_state(uint64_t seed) {
+    sdk::Xoshiro256ss::State s{};
+    for (auto& word : s) word = seed = splitmix64(seed);
+    return s;
+  }
+  sdk::Xoshiro256ss gen_;
 };
 
 double minjerk(double u) { return u * u * u * (10.0 + u * (-15.0 + 6.0 * u)); }

@@ -1,0 +1,2 @@
+# The plug-in SDK's header-only helpers, as a plug-in compiles them.
+haptel_add_test(test_sdk_random SOURCES test_random.cpp LIBRARIES haptel::sdk)
