@@ -1,4 +1,5 @@
-# Out-of-tree plug-in development: install, build a consumer project against the install, load it.
+# Out-of-tree development: install, build the numbered examples of core/examples against the install as
+# separate projects, run them (out_of_tree_test.sh).
 add_test(NAME out_of_tree_plugin
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work "${HAPTEL_SANITIZE}")

@@ -1,5 +1,5 @@
 // The smallest useful backend: six joints that integrate the commanded velocity. A starting point for
-// writing your own (see README.md "Writing a plug-in").
+// writing your own (see "Writing a plug-in" in the top-level README.md).
 #include <array>
 
 #include "haptel/sdk/plugin.hpp"
