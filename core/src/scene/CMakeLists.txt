@@ -1,6 +1,6 @@
 # haptel::scene, the scene file reader (assets/scenes/*.yaml; header haptel/scene/scene.hpp). The core's
 # ground truth, the Bullet backend and out-of-tree simulation plug-ins all link it, so it is installed and
-# exported with the SDK. Static and hidden: it is compiled into each consumer, and a plug-in that links it
+# exported with the SDK. Static and hidden: it is linked into each consumer, and a plug-in that links it
 # still exports nothing but its entry point.
 add_library(haptel_scene STATIC scene.cpp)
 add_library(haptel::scene ALIAS haptel_scene)
