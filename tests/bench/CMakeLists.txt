@@ -4,7 +4,7 @@
 set(_urdf "HAPTEL_UR5_URDF=\"${PROJECT_SOURCE_DIR}/assets/urdf/ur5.urdf\"")
 haptel_add_test(test_bench_scoring SOURCES test_bench_scoring.cpp LIBRARIES haptel_bench)
 # Drives the real Bullet plug-in through the loader; the planner test reads the scene format directly.
-haptel_add_test(test_bench_run SOURCES test_bench_run.cpp LIBRARIES haptel_bench haptel_scene)
+haptel_add_test(test_bench_run SOURCES test_bench_run.cpp LIBRARIES haptel_bench haptel::scene)
 target_compile_definitions(test_bench_run PRIVATE ${_urdf} "HAPTEL_PLUGIN_DIR=\"${HAPTEL_PLUGIN_OUTPUT_DIR}\"")
 add_dependencies(test_bench_run bullet_backend)
 # The real `haptel` binary, run as a subprocess: `bench contacts` and `bench merge`, then `bench sim`.
