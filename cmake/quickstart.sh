@@ -25,7 +25,7 @@ case "${1:-}" in
     configure_and_build release
     out="${HAPTEL_OUT:-out/quickstart}"
     ./build/release/bin/haptel run --out "$out" --fast
-    ./build/release/bin/haptel report "$out"
+    ./build/release/bin/haptel report "$out" --html
     ;;
   test)
     bash cmake/install-deps.sh

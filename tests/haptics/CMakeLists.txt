@@ -1,4 +1,4 @@
-# Haptic output (issue 7): armband wire format, the armband_serial plug-in on real ptys, the virtual
+# Haptic output: armband wire format, the armband_serial plug-in on real ptys, the virtual
 # armband. Plug-ins are loaded as the real .so files through dlopen.
 haptel_add_test(test_haptics_wire_format SOURCES test_armband_wire_format.cpp
   LIBRARIES haptel_armband_wire_format)

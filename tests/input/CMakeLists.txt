@@ -1,4 +1,4 @@
-# Input plug-ins (issue 6): the Leap conversion and Eq. 1, recordings, and both plug-ins loaded as real
+# Input plug-ins: the Leap conversion and Eq. 1, recordings, and both plug-ins loaded as real
 # .so files with dlopen and driven through their C vtables; the Leap one against a WebSocket emulator.
 
 # The Leap service emulator: C++17 because websocketpp 0.8.2 is not valid C++20 (see its header).

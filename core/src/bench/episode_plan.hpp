@@ -94,7 +94,7 @@ struct PlannerSettings {
   double period_s = 0.008;
   double episode_s = 3.5;
   double warmup_s = 0.3;
-  double ee_speed_max = 0.5;        // m/s, peak end-effector speed of a move (issue: up to 0.5 m/s)
+  double ee_speed_max = 0.5;        // m/s, peak end-effector speed of a move (teleoperation reaches up to 0.5 m/s)
   double ee_speed_min = 0.05;       // m/s
   double approach_speed_max = 0.25;  // m/s, moves into an obstacle
   double joint_accel_max = 10.0;    // rad/s², planned (the servo's ramp is 15 rad/s²)

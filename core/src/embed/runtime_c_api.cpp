@@ -10,7 +10,12 @@
 
 extern "C" {
 
-HAPTEL_RUNTIME_EXPORT const char* haptel_runtime_version(void) { return "haptel 0.1.0 (plug-in ABI 1.0)"; }
+#define HAPTEL_STRINGIFY(x) #x
+#define HAPTEL_VERSION_TEXT(major, minor) "haptel 0.1.0 (plug-in ABI " HAPTEL_STRINGIFY(major) "." HAPTEL_STRINGIFY(minor) ")"
+// From the ABI header, so the text cannot fall behind the ABI again.
+HAPTEL_RUNTIME_EXPORT const char* haptel_runtime_version(void) {
+  return HAPTEL_VERSION_TEXT(HAPTEL_ABI_MAJOR, HAPTEL_ABI_MINOR);
+}
 
 HAPTEL_RUNTIME_EXPORT int haptel_run(const haptel_run_request* request, char* err, size_t err_len) {
   auto fail = [&](int code, const std::string& message) {

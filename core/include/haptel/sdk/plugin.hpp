@@ -34,7 +34,8 @@
 #include "haptel/haptic_abi.h"
 #include "haptel/input_abi.h"
 
-#define HAPTEL_SDK_VERSION "1.1.0"
+// 1.2.0: sdk/random.hpp and the scene library (haptel/scene/scene.hpp, target haptel::scene).
+#define HAPTEL_SDK_VERSION "1.2.0"
 
 namespace haptel::sdk {
 
