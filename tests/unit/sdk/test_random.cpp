@@ -11,18 +11,31 @@
 namespace haptel::sdk::testing {
 namespace {
 
-// The Bullet backend's generator before the SDK had one, verbatim: stream seeding, Box–Muller.
-class ReferenceNoise {
+// The generator the Bullet backend and the contact benchmark's planner each carried before the SDK had
+// one, written out again independently of the SDK: xoshiro256** with Box–Muller on top. The two differed
+// only in how a seed became the state (below).
+class ReferenceXoshiro {
  public:
-  explicit ReferenceNoise(uint64_t seed) {
-    uint64_t x = seed;
-    for (auto& s : s_) s = splitmix(x);
+  explicit ReferenceXoshiro(const uint64_t (&state)[4]) {
+    for (int i = 0; i < 4; ++i) s_[i] = state[i];
+  }
+  uint64_t next() {
+    const uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
   }
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double gaussian() {
+  double gaussian(double sigma) {
+    if (!(sigma > 0.0)) return 0.0;
     if (has_spare_) {
       has_spare_ = false;
-      return spare_;
+      return sigma * spare_;
     }
     double u1 = uniform();
     while (u1 <= 0.0) u1 = uniform();
@@ -31,63 +44,37 @@ class ReferenceNoise {
     const double a = 6.283185307179586 * u2;
     spare_ = r * std::sin(a);
     has_spare_ = true;
-    return r * std::cos(a);
+    const double g = r * std::cos(a);
+    return sigma * g;
   }
-  double gaussian(double sigma) { return sigma > 0.0 ? sigma * gaussian() : 0.0; }
 
  private:
-  static uint64_t splitmix(uint64_t& x) {
-    uint64_t z = (x += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
   static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  uint64_t next() {
-    const uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
   uint64_t s_[4]{};
   bool has_spare_ = false;
   double spare_ = 0.0;
 };
 
-// The contact benchmark planner's generator before the SDK had one, verbatim: chained seeding.
-uint64_t reference_splitmix64(uint64_t x) {
+uint64_t reference_mix(uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
 }
 
-class ReferencePlannerRng {
- public:
-  explicit ReferencePlannerRng(uint64_t seed) {
-    for (auto& s : s_) s = seed = reference_splitmix64(seed);
-  }
-  uint64_t next() {
-    const uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
+// The backend's seeding: the splitmix64 stream from the seed (the state advances by the golden gamma).
+ReferenceXoshiro backend_reference(uint64_t seed) {
+  uint64_t state[4];
+  for (int i = 0; i < 4; ++i) state[i] = reference_mix(seed + static_cast<uint64_t>(i) * 0x9E3779B97F4A7C15ull);
+  return ReferenceXoshiro(state);
+}
 
- private:
-  static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  uint64_t s_[4];
-};
+// The planner's seeding: each word the mix of the previous one.
+ReferenceXoshiro planner_reference(uint64_t seed) {
+  uint64_t state[4];
+  for (auto& word : state) word = seed = reference_mix(seed);
+  return ReferenceXoshiro(state);
+}
 
 TEST(SdkRandom, Splitmix64IsTheReferenceMix) {
   // A splitmix64 generator's first output from state 0 and from 1234567 (the authors' test vectors).
@@ -106,7 +93,7 @@ TEST(SdkRandom, Xoshiro256ssFromAStateIsTheReferenceGenerator) {
 
 TEST(SdkRandom, SeedDrawsTheBulletBackendsNoiseBitForBit) {
   for (uint64_t seed : {0ull, 1ull, 1ull ^ 0x51ull, 1ull ^ 0xA3ull, 0xFFFFFFFFFFFFFFFFull, 0x123456789ABCDEFull}) {
-    ReferenceNoise want(seed);
+    ReferenceXoshiro want = backend_reference(seed);
     Xoshiro256ss got(seed);
     for (int i = 0; i < 20000; ++i) {
       // Mixed as the backend draws: uniforms, Gaussian pairs split across calls, switched-off sources.
@@ -124,7 +111,7 @@ TEST(SdkRandom, SeedDrawsTheBulletBackendsNoiseBitForBit) {
 
 TEST(SdkRandom, ChainedStateDrawsThePlannersSequenceBitForBit) {
   for (uint64_t seed : {0ull, 1ull, 5ull, 0xC0A7AC7ull, 0xFFFFFFFFFFFFFFFFull}) {
-    ReferencePlannerRng want(seed);
+    ReferenceXoshiro want = planner_reference(seed);
     Xoshiro256ss::State s{};
     uint64_t x = seed;
     for (auto& word : s) word = x = splitmix64(x);
