@@ -36,9 +36,9 @@ struct BackendConfig {
   std::vector<double> effort_limits;  // N·m; empty = the URDF's
 
   // Motor and friction, nominal and true.
-  JointArray k_tau_nominal{}, k_tau_true{};             // N·m/A
-  JointArray friction_L_nominal{}, friction_L_true{};   // N·m (paper Eq. 12)
-  JointArray friction_viscous_true{};                   // N·m·s/rad
+  JointArray k_tau_nominal{}, k_tau_true{};            // N·m/A
+  JointArray friction_L_nominal{}, friction_L_true{};  // N·m (paper Eq. 12)
+  JointArray friction_viscous_true{};                  // N·m·s/rad
   double mismatch = 0.03;
 
   // Measurement noise (standard deviations) and sensor.

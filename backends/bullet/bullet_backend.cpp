@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "arm_servo.hpp"
+#include "async_camera.hpp"  // the wrist camera: its own thread, its module loaded on demand
 #include "backend_config.hpp"
 #include "haptel/scene/scene.hpp"
 #include "haptel/sdk/plugin.hpp"
@@ -28,7 +29,6 @@
 #include "robot_spec.hpp"
 #include "simulation.hpp"
 #include "soft_hand.hpp"
-#include "async_camera.hpp"  // the wrist camera: its own thread, its module loaded on demand
 
 namespace haptel::bullet {
 namespace {
@@ -57,7 +57,10 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 class BulletBackend final : public sdk::Backend {
  public:
   BulletBackend(const sdk::Host& host, const sdk::Params& p)
-      : host_(host), cfg_(parse_backend_config(p)), noise_q_(host.seed() ^ 0x51ull), noise_i_(host.seed() ^ 0xA3ull),
+      : host_(host),
+        cfg_(parse_backend_config(p)),
+        noise_q_(host.seed() ^ 0x51ull),
+        noise_i_(host.seed() ^ 0xA3ull),
         noise_w_(host.seed() ^ 0x7Full) {
     dt_ns_ = static_cast<int64_t>(std::llround(1e9 / cfg_.physics_hz));
     substeps_ = static_cast<int>(std::llround(cfg_.period_s * cfg_.physics_hz));
@@ -85,7 +88,8 @@ class BulletBackend final : public sdk::Backend {
     info.clock = HAPTEL_CLOCK_STEPPED;
     info.capabilities = HAPTEL_CAP_CURRENTS | HAPTEL_CAP_WRENCH | HAPTEL_CAP_GROUND_TRUTH;
     for (int j = 0; j < 6; ++j) {
-      const auto& b = sim_->spec().bodies[static_cast<std::size_t>(sim_->spec().arm_joints[static_cast<std::size_t>(j)])];
+      const auto& b =
+          sim_->spec().bodies[static_cast<std::size_t>(sim_->spec().arm_joints[static_cast<std::size_t>(j)])];
       std::snprintf(info.joint_names[j], HAPTEL_NAME_LEN, "%s", b.joint_name.c_str());
     }
     return HAPTEL_OK;
@@ -115,9 +119,11 @@ class BulletBackend final : public sdk::Backend {
   }
 
   haptel_status write_command(const haptel_robot_command& cmd) override {
-    if (!active_) return fail(HAPTEL_E_STATE, "write_command: the backend is not active (commands are refused until activate)");
+    if (!active_)
+      return fail(HAPTEL_E_STATE, "write_command: the backend is not active (commands are refused until activate)");
     for (int j = 0; j < 6; ++j)
-      if (!std::isfinite(cmd.qd[j])) return fail(HAPTEL_E_CONFIG, "write_command: qd[" + std::to_string(j) + "] is not finite");
+      if (!std::isfinite(cmd.qd[j]))
+        return fail(HAPTEL_E_CONFIG, "write_command: qd[" + std::to_string(j) + "] is not finite");
     if (!std::isfinite(cmd.g_r)) return fail(HAPTEL_E_CONFIG, "write_command: g_r is not finite");
     g_r_cmd_ = std::clamp(cmd.g_r, 0.0, 1.0);
     if (pstop_->tripped() || stopped_) {
@@ -125,17 +131,25 @@ class BulletBackend final : public sdk::Backend {
         bool moving = false;
         for (int j = 0; j < 6; ++j) moving = moving || cmd.qd[j] != 0.0;
         if (moving)
-          return fail(HAPTEL_E_FAULT, pstop_->tripped() ? std::string("protective stop: ") + pstop_->detail() : "the robot is stopped");
+          return fail(HAPTEL_E_FAULT,
+                      pstop_->tripped() ? std::string("protective stop: ") + pstop_->detail() : "the robot is stopped");
       }
       return HAPTEL_OK;
     }
     std::array<double, 6> qd{};
     for (std::size_t j = 0; j < 6; ++j) qd[j] = cmd.qd[j];
     switch (cmd.mode) {
-      case HAPTEL_CMD_HOLD: servo_->command(ArmServo::Mode::Hold, {}); break;
-      case HAPTEL_CMD_JOINT_VELOCITY: servo_->command(ArmServo::Mode::Velocity, qd); break;
-      case HAPTEL_CMD_STOP: servo_->brake(current_q()); break;
-      default: return fail(HAPTEL_E_CONFIG, "write_command: unknown mode " + std::to_string(cmd.mode));
+      case HAPTEL_CMD_HOLD:
+        servo_->command(ArmServo::Mode::Hold, {});
+        break;
+      case HAPTEL_CMD_JOINT_VELOCITY:
+        servo_->command(ArmServo::Mode::Velocity, qd);
+        break;
+      case HAPTEL_CMD_STOP:
+        servo_->brake(current_q());
+        break;
+      default:
+        return fail(HAPTEL_E_CONFIG, "write_command: unknown mode " + std::to_string(cmd.mode));
     }
     return HAPTEL_OK;
   }
@@ -230,14 +244,16 @@ class BulletBackend final : public sdk::Backend {
 
     RobotSpec spec = load_urdf(urdf);
     if (spec.arm_joints.size() != 6)
-      throw RobotError(urdf + ": expected the 6 movable joints of a UR5, found " + std::to_string(spec.arm_joints.size()));
+      throw RobotError(urdf + ": expected the 6 movable joints of a UR5, found " +
+                       std::to_string(spec.arm_joints.size()));
     const int hand = spec.find("hand");
     if (hand < 0) throw RobotError(urdf + ": no 'hand' link (the soft hand is built on it)");
     const BodySpec& hand_urdf = spec.bodies[static_cast<std::size_t>(hand)];
     SoftHandParams hp;
     hp.mass_kg = cfg_.hand_mass_true >= 0.0 ? cfg_.hand_mass_true : hand_urdf.mass * (1.0 + cfg_.mismatch);
-    hp.cog_E = cfg_.hand_cog_true.empty() ? Eigen::Vector3d(hand_urdf.com_L + Eigen::Vector3d(0.002, -0.002, 0.004))
-                                          : Eigen::Vector3d(cfg_.hand_cog_true[0], cfg_.hand_cog_true[1], cfg_.hand_cog_true[2]);
+    hp.cog_E = cfg_.hand_cog_true.empty()
+                   ? Eigen::Vector3d(hand_urdf.com_L + Eigen::Vector3d(0.002, -0.002, 0.004))
+                   : Eigen::Vector3d(cfg_.hand_cog_true[0], cfg_.hand_cog_true[1], cfg_.hand_cog_true[2]);
     hp.wrist_stiffness = cfg_.wrist_stiffness;
     hp.wrist_damping = cfg_.wrist_damping;
     hp.finger_stiffness = cfg_.finger_stiffness;
@@ -416,12 +432,15 @@ class BulletBackend final : public sdk::Backend {
     // the time it waited for it.
     const double render = camera_ ? camera_->render_seconds() : 0.0, encode = camera_ ? camera_->encode_seconds() : 0.0;
     const double camera_wait = camera_ ? camera_->wait_seconds() : 0.0;
-    std::snprintf(line, sizeof line,
-                  "profile: %lld physics steps, %.1f s simulated in %.3f s wall; physics %.3f s (%.1f us/step), camera render %.3f s + "
-                  "video %.3f s (%d frames), bookkeeping %.3f s; %d of %zu objects awake; %.1f robot contact points per step",
-                  static_cast<long long>(steps_), static_cast<double>(steps_ * dt_ns_) * 1e-9, wall_read_s_, wall_physics_s_, per_step_us,
-                  render, encode, camera_ ? camera_->frames() : 0, wall_read_s_ - wall_physics_s_ - camera_wait, sim_->awake_objects(),
-                  sim_->scene().objects.size(), steps_ > 0 ? static_cast<double>(contact_points_) / static_cast<double>(steps_) : 0.0);
+    std::snprintf(
+        line, sizeof line,
+        "profile: %lld physics steps, %.1f s simulated in %.3f s wall; physics %.3f s (%.1f us/step), camera render "
+        "%.3f s + "
+        "video %.3f s (%d frames), bookkeeping %.3f s; %d of %zu objects awake; %.1f robot contact points per step",
+        static_cast<long long>(steps_), static_cast<double>(steps_ * dt_ns_) * 1e-9, wall_read_s_, wall_physics_s_,
+        per_step_us, render, encode, camera_ ? camera_->frames() : 0, wall_read_s_ - wall_physics_s_ - camera_wait,
+        sim_->awake_objects(), sim_->scene().objects.size(),
+        steps_ > 0 ? static_cast<double>(contact_points_) / static_cast<double>(steps_) : 0.0);
     host_.info(line);
     // Also beside the trial's other outputs, for tools that time whole trials (haptel bench sim --runtime).
     if (!host_.out_dir().empty()) {

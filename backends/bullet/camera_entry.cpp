@@ -55,8 +55,8 @@ int frames(const void* camera) { return static_cast<const Camera*>(camera)->came
 double render_seconds(const void* camera) { return static_cast<const Camera*>(camera)->camera.render_seconds(); }
 double encode_seconds(const void* camera) { return static_cast<const Camera*>(camera)->camera.encode_seconds(); }
 
-constexpr CameraModuleApi kApi{sizeof(CameraModuleApi), kCameraModuleVersion, create, destroy, render, finish,
-                               frames, render_seconds, encode_seconds};
+constexpr CameraModuleApi kApi{sizeof(CameraModuleApi), kCameraModuleVersion, create, destroy, render, finish, frames,
+                               render_seconds,          encode_seconds};
 
 }  // namespace
 }  // namespace haptel::bullet

@@ -15,9 +15,9 @@ namespace haptel::bullet {
 class ProtectiveStopMonitor {
  public:
   struct Limits {
-    double ee_force = 150.0;                               // N
+    double ee_force = 150.0;                                     // N
     std::array<double, 6> joint_torque{42, 42, 42, 10, 10, 10};  // N·m
-    double filter_s = 0.004;                               // s
+    double filter_s = 0.004;                                     // s
   };
 
   explicit ProtectiveStopMonitor(const Limits& limits) : limits_(limits) {}
@@ -34,7 +34,8 @@ class ProtectiveStopMonitor {
     }
     for (std::size_t j = 0; j < 6 && !tripped_; ++j) {
       if (std::abs(tau_f_[j]) > limits_.joint_torque[j]) {
-        std::snprintf(detail_, sizeof detail_, "joint %zu torque %.1f N·m > %.0f", j + 1, std::abs(tau_f_[j]), limits_.joint_torque[j]);
+        std::snprintf(detail_, sizeof detail_, "joint %zu torque %.1f N·m > %.0f", j + 1, std::abs(tau_f_[j]),
+                      limits_.joint_torque[j]);
         tripped_ = true;
       }
     }

@@ -59,7 +59,8 @@ bool RobotSpec::is_descendant(int b, int ancestor) const {
 }
 
 RobotSpec load_urdf(const std::string& path) {
-  if (path.empty()) throw RobotError("no URDF configured (set robot.urdf in the trial config or the backend's 'urdf' parameter)");
+  if (path.empty())
+    throw RobotError("no URDF configured (set robot.urdf in the trial config or the backend's 'urdf' parameter)");
   std::ifstream in(path);
   if (!in) throw RobotError(path + ": cannot open the URDF file");
   std::stringstream ss;
@@ -74,7 +75,8 @@ RobotSpec load_urdf(const std::string& path) {
   if (!root) throw RobotError(path + ": the URDF has no root link");
 
   RobotSpec spec;
-  std::function<void(const urdf::LinkConstSharedPtr&, int)> add = [&](const urdf::LinkConstSharedPtr& link, int parent) {
+  std::function<void(const urdf::LinkConstSharedPtr&, int)> add = [&](const urdf::LinkConstSharedPtr& link,
+                                                                      int parent) {
     BodySpec b;
     b.name = link->name;
     b.report_name = link->name;
@@ -85,12 +87,19 @@ RobotSpec load_urdf(const std::string& path) {
       b.T_P_J = to_iso(j->parent_to_joint_origin_transform);
       const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
       switch (j->type) {
-        case urdf::Joint::FIXED: b.joint = JointKind::Fixed; break;
+        case urdf::Joint::FIXED:
+          b.joint = JointKind::Fixed;
+          break;
         case urdf::Joint::REVOLUTE:
-        case urdf::Joint::CONTINUOUS: b.joint = JointKind::Revolute; break;
-        case urdf::Joint::PRISMATIC: b.joint = JointKind::Prismatic; break;
+        case urdf::Joint::CONTINUOUS:
+          b.joint = JointKind::Revolute;
+          break;
+        case urdf::Joint::PRISMATIC:
+          b.joint = JointKind::Prismatic;
+          break;
         default:
-          throw RobotError(path + ": joint '" + j->name + "': only fixed, revolute, continuous and prismatic joints are supported");
+          throw RobotError(path + ": joint '" + j->name +
+                           "': only fixed, revolute, continuous and prismatic joints are supported");
       }
       if (b.joint != JointKind::Fixed) {
         if (axis.norm() < 1e-9) throw RobotError(path + ": joint '" + j->name + "': the axis must not be zero");
@@ -106,7 +115,8 @@ RobotSpec load_urdf(const std::string& path) {
           b.upper = 1e9;
         }
         if (!(b.effort_limit > 0.0) || !(b.velocity_limit > 0.0))
-          throw RobotError(path + ": joint '" + j->name + "': a <limit> with positive effort and velocity is required (the servo uses them)");
+          throw RobotError(path + ": joint '" + j->name +
+                           "': a <limit> with positive effort and velocity is required (the servo uses them)");
       }
     }
     if (const auto& inertial = link->inertial) {
@@ -120,7 +130,8 @@ RobotSpec load_urdf(const std::string& path) {
       b.inertia_L = T_L_I.linear() * I * T_L_I.linear().transpose();
     }
     if (b.joint != JointKind::Fixed && !(b.mass > 0.0))
-      throw RobotError(path + ": link '" + link->name + "': a link on a movable joint needs an <inertial> with a positive mass");
+      throw RobotError(path + ": link '" + link->name +
+                       "': a link on a movable joint needs an <inertial> with a positive mass");
     for (const auto& c : link->collision_array) {
       if (!c || !c->geometry) continue;
       CollisionPrimitive p;
@@ -145,7 +156,8 @@ RobotSpec load_urdf(const std::string& path) {
           break;
         }
         default:
-          throw RobotError(path + ": link '" + link->name + "': collision meshes are not supported; use box, cylinder or sphere");
+          throw RobotError(path + ": link '" + link->name +
+                           "': collision meshes are not supported; use box, cylinder or sphere");
       }
       b.shapes.push_back(p);
     }

@@ -36,7 +36,7 @@ struct BodySpec {
   JointKind joint = JointKind::Fixed;
   std::string joint_name;
   Eigen::Isometry3d T_P_J = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();  // unit, in the joint (= child link) frame
+  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();                  // unit, in the joint (= child link) frame
   double lower = 0, upper = 0, velocity_limit = 0, effort_limit = 0;  // URDF <limit>, SI
   double mass = 0.0;
   Eigen::Vector3d com_L = Eigen::Vector3d::Zero();
@@ -47,8 +47,8 @@ struct BodySpec {
 };
 
 struct RobotSpec {
-  std::vector<BodySpec> bodies;  // bodies[0] is the root; every parent index is smaller than its child's
-  std::vector<int> arm_joints;   // body indices of the movable URDF joints, base to tip (the 6 UR joints)
+  std::vector<BodySpec> bodies;             // bodies[0] is the root; every parent index is smaller than its child's
+  std::vector<int> arm_joints;              // body indices of the movable URDF joints, base to tip (the 6 UR joints)
   int find(const std::string& name) const;  // -1 if absent
   // True when body `b` is `ancestor` or lies below it in the tree.
   bool is_descendant(int b, int ancestor) const;

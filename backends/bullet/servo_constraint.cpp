@@ -7,8 +7,8 @@
 namespace haptel::bullet {
 
 JointServoConstraint::JointServoConstraint(btMultiBody* body, const std::vector<int>& links, int refresh_steps)
-    : btMultiBodyConstraint(body, nullptr, links.empty() ? -1 : links.front(), -1, static_cast<int>(links.size()), false,
-                            MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
+    : btMultiBodyConstraint(body, nullptr, links.empty() ? -1 : links.front(), -1, static_cast<int>(links.size()),
+                            false, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
       links_(links),
       target_(links.size(), 0.0),
       max_impulse_(links.size(), 0.0),

@@ -30,14 +30,15 @@ class JointServoConstraint : public btMultiBodyConstraint {
   void finalizeMultiDof() override;
   int getIslandIdA() const override;
   int getIslandIdB() const override;
-  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data, const btContactSolverInfo& info) override;
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override;
   void debugDraw(class btIDebugDraw*) override {}
 
  private:
   std::vector<int> links_;
-  std::vector<int> dof_;               // index of each joint in the body's velocity vector (6 + dof offset)
+  std::vector<int> dof_;  // index of each joint in the body's velocity vector (6 + dof offset)
   std::vector<double> target_, max_impulse_;
-  std::vector<btScalar> response_;     // rows × (6 + dofs): cached unit-impulse velocity responses
+  std::vector<btScalar> response_;  // rows × (6 + dofs): cached unit-impulse velocity responses
   int refresh_steps_ = 1;
   int steps_since_refresh_ = -1;
 };

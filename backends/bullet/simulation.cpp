@@ -92,11 +92,15 @@ std::unique_ptr<btCollisionShape> make_shape(CollisionPrimitive::Kind kind, cons
   constexpr double kMargin = 0.001;  // Bullet's default 4 cm margin would round a finger away
   std::unique_ptr<btCollisionShape> s;
   switch (kind) {
-    case CollisionPrimitive::Box: s = std::make_unique<btBoxShape>(bt(Eigen::Vector3d(0.5 * size))); break;
+    case CollisionPrimitive::Box:
+      s = std::make_unique<btBoxShape>(bt(Eigen::Vector3d(0.5 * size)));
+      break;
     case CollisionPrimitive::Cylinder:
       s = std::make_unique<btCylinderShapeZ>(btVector3(size.x(), size.x(), 0.5 * size.y()));
       break;
-    case CollisionPrimitive::Sphere: s = std::make_unique<btSphereShape>(size.x()); break;
+    case CollisionPrimitive::Sphere:
+      s = std::make_unique<btSphereShape>(size.x());
+      break;
   }
   if (kind != CollisionPrimitive::Sphere) s->setMargin(kMargin);
   return s;
@@ -104,9 +108,12 @@ std::unique_ptr<btCollisionShape> make_shape(CollisionPrimitive::Kind kind, cons
 
 CollisionPrimitive::Kind primitive_of(scene::Shape s) {
   switch (s) {
-    case scene::Shape::Box: return CollisionPrimitive::Box;
-    case scene::Shape::Cylinder: return CollisionPrimitive::Cylinder;
-    case scene::Shape::Sphere: return CollisionPrimitive::Sphere;
+    case scene::Shape::Box:
+      return CollisionPrimitive::Box;
+    case scene::Shape::Cylinder:
+      return CollisionPrimitive::Cylinder;
+    case scene::Shape::Sphere:
+      return CollisionPrimitive::Sphere;
   }
   return CollisionPrimitive::Box;
 }
@@ -133,12 +140,12 @@ struct Simulation::Impl {
     int link = -1;  // Bullet link of the host (−1: the base)
     Eigen::Isometry3d T_H_L = Eigen::Isometry3d::Identity();  // the body's URDF frame in the host's
   };
-  std::vector<BodyMap> map;                      // per spec body
-  std::vector<int> hosts;                        // spec index of each Bullet link + 1 (hosts[0] = root)
-  std::vector<PrincipalFrame> frames;            // per spec body; meaningful for hosts (merged inertia)
-  std::vector<std::vector<int>> child_body;      // per spec body (hosts): compound child index → spec body
+  std::vector<BodyMap> map;                  // per spec body
+  std::vector<int> hosts;                    // spec index of each Bullet link + 1 (hosts[0] = root)
+  std::vector<PrincipalFrame> frames;        // per spec body; meaningful for hosts (merged inertia)
+  std::vector<std::vector<int>> child_body;  // per spec body (hosts): compound child index → spec body
 
-  btMultiBody* mb = nullptr;  // owned: deleted in ~Impl after removal from the world
+  btMultiBody* mb = nullptr;                              // owned: deleted in ~Impl after removal from the world
   std::vector<std::unique_ptr<btCollisionShape>> shapes;  // every shape, children before compounds
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::unique_ptr<JointServoConstraint> servo;  // a row per arm joint
@@ -152,7 +159,7 @@ struct Simulation::Impl {
   struct Object {
     std::unique_ptr<btCollisionObject> co;  // a btRigidBody for dynamic objects
     std::unique_ptr<btDefaultMotionState> motion;
-    double rest_s = 0.0;   // how long it has lain still
+    double rest_s = 0.0;     // how long it has lain still
     bool disturbed = false;  // touched by the robot or a moving object in the last step
   };
   Object table;
@@ -171,8 +178,10 @@ struct Simulation::Impl {
       for (auto& c : colliders) world->removeCollisionObject(c.get());
       if (mb) world->removeMultiBody(mb);
       for (auto& o : objects) {
-        if (auto* rb = btRigidBody::upcast(o.co.get())) world->removeRigidBody(rb);
-        else world->removeCollisionObject(o.co.get());
+        if (auto* rb = btRigidBody::upcast(o.co.get()))
+          world->removeRigidBody(rb);
+        else
+          world->removeCollisionObject(o.co.get());
       }
       if (table.co) world->removeCollisionObject(table.co.get());
     }
@@ -181,11 +190,16 @@ struct Simulation::Impl {
 };
 
 Simulation::Simulation(RobotSpec spec, SoftHandLayout hand, scene::Scene scene, const SimSettings& settings)
-    : spec_(std::move(spec)), hand_(std::move(hand)), scene_(std::move(scene)), settings_(settings), impl_(std::make_unique<Impl>()) {
+    : spec_(std::move(spec)),
+      hand_(std::move(hand)),
+      scene_(std::move(scene)),
+      settings_(settings),
+      impl_(std::make_unique<Impl>()) {
   sensor_body_ = spec_.find("ft_sensor");
   flange_body_ = spec_.find("tool0");
   if (flange_body_ < 0 && !spec_.arm_joints.empty()) flange_body_ = spec_.arm_joints.back();
-  if (hand_.hand_body < 0 || sensor_body_ < 0 || spec_.bodies[static_cast<std::size_t>(hand_.hand_body)].parent != sensor_body_)
+  if (hand_.hand_body < 0 || sensor_body_ < 0 ||
+      spec_.bodies[static_cast<std::size_t>(hand_.hand_body)].parent != sensor_body_)
     throw RobotError("the URDF must have a fixed joint ft_sensor → hand: the wrist sensor is read on it");
   for (const auto& f : scene_.forces) {
     const int b = spec_.find(f.link);
@@ -220,7 +234,8 @@ void Simulation::build_world() {
   w.dispatcher = std::make_unique<btCollisionDispatcher>(w.config.get());
   w.broadphase = std::make_unique<btDbvtBroadphase>();
   w.solver = std::make_unique<btMultiBodyConstraintSolver>();
-  w.world = std::make_unique<btMultiBodyDynamicsWorld>(w.dispatcher.get(), w.broadphase.get(), w.solver.get(), w.config.get());
+  w.world = std::make_unique<btMultiBodyDynamicsWorld>(w.dispatcher.get(), w.broadphase.get(), w.solver.get(),
+                                                       w.config.get());
   w.world->setGravity(bt(scene_.gravity_B));
   // Only moving objects need their bounding boxes refreshed each step; the table and resting obstacles
   // keep theirs (Bullet refreshes every object by default, a fixed cost per step for nothing).
@@ -269,16 +284,19 @@ void Simulation::build_robot() {
       const BodySpec& b = spec_.bodies[i];
       const Eigen::Matrix3d R = w.map[i].T_H_L.linear();
       const Eigen::Vector3d d = w.map[i].T_H_L * b.com_L - out.com_L;
-      I += R * b.inertia_L * R.transpose() + b.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+      I += R * b.inertia_L * R.transpose() +
+           b.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
     }
     out.inertia_L = I;
   }
   w.frames.assign(n_bodies, {});
-  for (const int h : w.hosts) w.frames[static_cast<std::size_t>(h)] = principal_frame(merged[static_cast<std::size_t>(h)]);
+  for (const int h : w.hosts)
+    w.frames[static_cast<std::size_t>(h)] = principal_frame(merged[static_cast<std::size_t>(h)]);
 
   const int n_links = static_cast<int>(w.hosts.size()) - 1;
   const int root = w.hosts[0];
-  w.mb = new btMultiBody(n_links, merged[static_cast<std::size_t>(root)].mass, bt(w.frames[static_cast<std::size_t>(root)].moments), true, false);
+  w.mb = new btMultiBody(n_links, merged[static_cast<std::size_t>(root)].mass,
+                         bt(w.frames[static_cast<std::size_t>(root)].moments), true, false);
   w.mb->setBaseWorldTransform(bt(w.frames[static_cast<std::size_t>(root)].T_L_C));
   for (int link = 0; link < n_links; ++link) {
     const int h = w.hosts[static_cast<std::size_t>(link) + 1];
@@ -298,15 +316,18 @@ void Simulation::build_robot() {
     const double mass = merged[static_cast<std::size_t>(h)].mass;
     switch (b.joint) {
       case JointKind::Revolute:
-        w.mb->setupRevolute(link, mass, inertia, pm.link, rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com, true);
+        w.mb->setupRevolute(link, mass, inertia, pm.link, rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com,
+                            true);
         break;
       case JointKind::Prismatic:
-        w.mb->setupPrismatic(link, mass, inertia, pm.link, rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com, true);
+        w.mb->setupPrismatic(link, mass, inertia, pm.link, rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com,
+                             true);
         break;
       case JointKind::Spherical:
         w.mb->setupSpherical(link, mass, inertia, pm.link, rot_parent_to_this, parent_com_to_pivot, pivot_to_com, true);
         break;
-      case JointKind::Fixed: break;  // never a host (only the root, which is the base)
+      case JointKind::Fixed:
+        break;  // never a host (only the root, which is the base)
     }
     w.mb->getLink(link).m_jointName = b.joint_name.c_str();
     w.mb->getLink(link).m_linkName = b.name.c_str();
@@ -373,8 +394,10 @@ void Simulation::build_robot() {
     } else if (hand_part) {
       group = kGroupHand;
     }
-    if (link < 0) w.mb->setBaseCollider(col.get());
-    else w.mb->getLink(link).m_collider = col.get();
+    if (link < 0)
+      w.mb->setBaseCollider(col.get());
+    else
+      w.mb->getLink(link).m_collider = col.get();
     w.world->addCollisionObject(col.get(), group, mask);
     w.colliders.push_back(std::move(col));
   }
@@ -416,13 +439,15 @@ void Simulation::build_scene() {
     } else if (o.is_static) {
       w.world->addCollisionObject(out.co.get(), kGroupStatic, kGroupArm | kGroupHand | kGroupShoulder | kGroupDynamic);
     } else {
-      w.world->addRigidBody(static_cast<btRigidBody*>(out.co.get()), kGroupDynamic,
-                            kGroupBase | kGroupArm | kGroupHand | kGroupShoulder | kGroupStatic | kGroupDynamic | kGroupTable);
+      w.world->addRigidBody(
+          static_cast<btRigidBody*>(out.co.get()), kGroupDynamic,
+          kGroupBase | kGroupArm | kGroupHand | kGroupShoulder | kGroupStatic | kGroupDynamic | kGroupTable);
     }
     return out;
   };
   w.table = make(scene_.table, kTable, true);
-  for (std::size_t i = 0; i < scene_.objects.size(); ++i) w.objects.push_back(make(scene_.objects[i], static_cast<int>(i), false));
+  for (std::size_t i = 0; i < scene_.objects.size(); ++i)
+    w.objects.push_back(make(scene_.objects[i], static_cast<int>(i), false));
   // Static bodies count as asleep: Bullet then skips the pairs of resting objects with them.
   w.table.co->setActivationState(ISLAND_SLEEPING);
   for (auto& o : w.objects)
@@ -444,7 +469,8 @@ void Simulation::reset_arm(const std::vector<double>& q) {
       w.mb->setJointVel(link, 0.0);
     }
   }
-  for (std::size_t k = 0; k < spec_.arm_joints.size() && k < q.size(); ++k) w.mb->setJointPos(w.link_of(spec_.arm_joints[k]), q[k]);
+  for (std::size_t k = 0; k < spec_.arm_joints.size() && k < q.size(); ++k)
+    w.mb->setJointPos(w.link_of(spec_.arm_joints[k]), q[k]);
   w.mb->forwardKinematics(w.scratch_q, w.scratch_m);
   w.mb->updateCollisionObjectWorldTransforms(w.scratch_q, w.scratch_m);
   // Drop the broadphase pairs of the robot's old pose: Bullet's dynamic AABB tree removes stale pairs
@@ -459,8 +485,12 @@ void Simulation::reset_arm(const std::vector<double>& q) {
   if (w.servo) w.servo->invalidate();
 }
 
-double Simulation::q(int j) const { return impl_->mb->getJointPos(impl_->link_of(spec_.arm_joints[static_cast<std::size_t>(j)])); }
-double Simulation::qd(int j) const { return impl_->mb->getJointVel(impl_->link_of(spec_.arm_joints[static_cast<std::size_t>(j)])); }
+double Simulation::q(int j) const {
+  return impl_->mb->getJointPos(impl_->link_of(spec_.arm_joints[static_cast<std::size_t>(j)]));
+}
+double Simulation::qd(int j) const {
+  return impl_->mb->getJointVel(impl_->link_of(spec_.arm_joints[static_cast<std::size_t>(j)]));
+}
 
 void Simulation::set_servo(int j, double velocity_target, double max_torque) {
   impl_->servo->set_target(j, velocity_target, std::max(0.0, max_torque) * settings_.dt);
@@ -470,10 +500,7 @@ void Simulation::add_arm_torque(int j, double tau) {
   impl_->mb->addJointTorque(impl_->link_of(spec_.arm_joints[static_cast<std::size_t>(j)]), tau);
 }
 
-
-double Simulation::motor_torque(int j) const {
-  return impl_->servo->getAppliedImpulse(j) / settings_.dt;
-}
+double Simulation::motor_torque(int j) const { return impl_->servo->getAppliedImpulse(j) / settings_.dt; }
 
 Eigen::Isometry3d Simulation::T_B_L(int body) const {
   const Impl& w = *impl_;
@@ -490,7 +517,8 @@ Eigen::Isometry3d Simulation::T_B_object(int object) const {
 std::string Simulation::object_name(int object) const {
   if (object == kTable) return scene_.table.name;
   if (object == kScripted) return "scripted";
-  if (object >= 0 && object < static_cast<int>(scene_.objects.size())) return scene_.objects[static_cast<std::size_t>(object)].name;
+  if (object >= 0 && object < static_cast<int>(scene_.objects.size()))
+    return scene_.objects[static_cast<std::size_t>(object)].name;
   return "unknown";
 }
 
@@ -499,16 +527,19 @@ std::vector<std::string> Simulation::overlaps(double tolerance) const {
   w.world->performDiscreteCollisionDetection();
   std::vector<std::string> out;
   auto name = [&](const btCollisionObject* o) {
-    return o->getUserIndex() == kKindRobot ? spec_.bodies[static_cast<std::size_t>(o->getUserIndex2())].name : object_name(o->getUserIndex2());
+    return o->getUserIndex() == kKindRobot ? spec_.bodies[static_cast<std::size_t>(o->getUserIndex2())].name
+                                           : object_name(o->getUserIndex2());
   };
   btDispatcher* d = w.world->getDispatcher();
   for (int m = 0; m < d->getNumManifolds(); ++m) {
     const btPersistentManifold* man = d->getManifoldByIndexInternal(m);
     double deepest = 0.0;
-    for (int p = 0; p < man->getNumContacts(); ++p) deepest = std::min(deepest, static_cast<double>(man->getContactPoint(p).getDistance()));
+    for (int p = 0; p < man->getNumContacts(); ++p)
+      deepest = std::min(deepest, static_cast<double>(man->getContactPoint(p).getDistance()));
     if (-deepest > tolerance) {
       char line[128];
-      std::snprintf(line, sizeof line, "%s/%s: %.1f mm", name(man->getBody0()).c_str(), name(man->getBody1()).c_str(), -deepest * 1e3);
+      std::snprintf(line, sizeof line, "%s/%s: %.1f mm", name(man->getBody0()).c_str(), name(man->getBody1()).c_str(),
+                    -deepest * 1e3);
       out.emplace_back(line);
     }
   }
@@ -565,7 +596,8 @@ void Simulation::apply_hand_springs() {
     const Eigen::AngleAxisd aa(qrel.normalized());
     const Eigen::Vector3d rotvec = aa.angle() * aa.axis();
     for (int d = 0; d < 3; ++d)
-      w.mb->addJointTorqueMultiDof(link, d, -hand_.params.wrist_stiffness * rotvec[d] - hand_.params.wrist_damping * wv[d]);
+      w.mb->addJointTorqueMultiDof(link, d,
+                                   -hand_.params.wrist_stiffness * rotvec[d] - hand_.params.wrist_damping * wv[d]);
   }
 }
 
@@ -644,11 +676,13 @@ void Simulation::read_contacts() {
     // An object touched by the robot or by a moving object is disturbed, and thawed if frozen.
     for (const auto& [self, other] : {std::pair{a, b}, std::pair{b, a}}) {
       if (self->getUserIndex() != kKindObject || self->getUserIndex2() < 0) continue;
-      const bool mover = other->getUserIndex() == kKindRobot || (other->getActivationState() != DISABLE_SIMULATION && !other->isStaticOrKinematicObject() &&
-                                                                  other->getActivationState() != ISLAND_SLEEPING);
+      const bool mover = other->getUserIndex() == kKindRobot ||
+                         (other->getActivationState() != DISABLE_SIMULATION && !other->isStaticOrKinematicObject() &&
+                          other->getActivationState() != ISLAND_SLEEPING);
       if (!mover) continue;
       double deepest = 1.0;
-      for (int p = 0; p < np; ++p) deepest = std::min(deepest, static_cast<double>(man->getContactPoint(p).getDistance()));
+      for (int p = 0; p < np; ++p)
+        deepest = std::min(deepest, static_cast<double>(man->getContactPoint(p).getDistance()));
       if (deepest > 0.0005) continue;
       auto& obj = w.objects[static_cast<std::size_t>(self->getUserIndex2())];
       obj.disturbed = true;
@@ -683,13 +717,15 @@ void Simulation::read_contacts() {
     const double sign = a_robot ? 1.0 : -1.0;  // Bullet's normal points from B into A
     for (int p = 0; p < np; ++p) {
       const btManifoldPoint& pt = man->getContactPoint(p);
-      if (pt.m_appliedImpulse == 0.0 && pt.m_appliedImpulseLateral1 == 0.0 && pt.m_appliedImpulseLateral2 == 0.0) continue;
+      if (pt.m_appliedImpulse == 0.0 && pt.m_appliedImpulseLateral1 == 0.0 && pt.m_appliedImpulseLateral2 == 0.0)
+        continue;
       ContactSample c;
       c.body = robot_body(robot->getUserIndex2(), a_robot ? pt.m_index0 : pt.m_index1);
       c.object = other->getUserIndex() == kKindObject ? other->getUserIndex2() : -1;
       c.n_B = sign * eig(pt.m_normalWorldOnB);
       c.f_B = sign * inv_dt *
-              (pt.m_appliedImpulse * eig(pt.m_normalWorldOnB) + pt.m_appliedImpulseLateral1 * eig(pt.m_lateralFrictionDir1) +
+              (pt.m_appliedImpulse * eig(pt.m_normalWorldOnB) +
+               pt.m_appliedImpulseLateral1 * eig(pt.m_lateralFrictionDir1) +
                pt.m_appliedImpulseLateral2 * eig(pt.m_lateralFrictionDir2));
       c.p_B = eig(a_robot ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
       contacts_.push_back(c);
@@ -767,7 +803,9 @@ void Simulation::drawables(std::vector<Drawable>& out) const {
   }
   auto add = [&](const scene::SceneObject& o, int index) {
     const auto c = o.colour;
-    out.push_back({primitive_of(o.shape), o.size, T_B_object(index),
+    out.push_back({primitive_of(o.shape),
+                   o.size,
+                   T_B_object(index),
                    {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])}});
   };
   add(scene_.table, kTable);

@@ -29,15 +29,15 @@ namespace haptel::bullet {
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
 struct SimSettings {
-  double dt = 0.001;          // physics step, s
-  int solver_iterations = 10; // sequential-impulse iterations per step
-  int servo_refresh_steps = 8; // how often the servo's inverse-inertia columns are recomputed (steps)
+  double dt = 0.001;            // physics step, s
+  int solver_iterations = 10;   // sequential-impulse iterations per step
+  int servo_refresh_steps = 8;  // how often the servo's inverse-inertia columns are recomputed (steps)
 };
 
 // One contact the robot has, from Bullet's manifolds (or a scripted force), during the last step.
 struct ContactSample {
-  int body = -1;       // robot body index in the RobotSpec
-  int object = -1;     // scene object index, kTable for the table, kScripted for a scripted force
+  int body = -1;    // robot body index in the RobotSpec
+  int object = -1;  // scene object index, kTable for the table, kScripted for a scripted force
   Eigen::Vector3d p_B = Eigen::Vector3d::Zero();  // contact point on the robot, m
   Eigen::Vector3d n_B = Eigen::Vector3d::Zero();  // unit normal from the other body into the robot
   Eigen::Vector3d f_B = Eigen::Vector3d::Zero();  // force on the robot, N
@@ -75,8 +75,8 @@ class Simulation {
 
   // Per-step inputs.
   void set_servo(int j, double velocity_target, double max_torque);  // rad/s, N·m
-  void add_arm_torque(int j, double tau);                             // N·m, this step only
-  void set_hand_closure(double g_r) { g_r_ = g_r; }                   // [0, 1]
+  void add_arm_torque(int j, double tau);                            // N·m, this step only
+  void set_hand_closure(double g_r) { g_r_ = g_r; }                  // [0, 1]
   void step(double t);  // t: simulated time at the start of the step, s (for the scripted forces)
 
   // Outputs of the last step.

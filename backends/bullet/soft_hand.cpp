@@ -123,12 +123,13 @@ SoftHandLayout add_soft_hand(RobotSpec& spec, const SoftHandParams& params) {
   const double k_prox = 2.0 * params.finger_stiffness, k_dist = params.finger_stiffness;
   for (const auto& f : fingers) {
     const int prox = static_cast<int>(spec.bodies.size());
-    spec.bodies.push_back(phalanx(std::string("hand_") + f.name + "_1", palm_index, at({0, f.y, 0.10}), Eigen::Vector3d::UnitY(),
-                                  f.proximal, kFingerThickness, kFingerBreadth, kPhalanxMass));
+    spec.bodies.push_back(phalanx(std::string("hand_") + f.name + "_1", palm_index, at({0, f.y, 0.10}),
+                                  Eigen::Vector3d::UnitY(), f.proximal, kFingerThickness, kFingerBreadth,
+                                  kPhalanxMass));
     layout.fingers.push_back({prox, 1.35, k_prox});
     const int dist = static_cast<int>(spec.bodies.size());
-    spec.bodies.push_back(phalanx(std::string("hand_") + f.name + "_2", prox, at({0, 0, f.proximal}), Eigen::Vector3d::UnitY(),
-                                  f.distal, kFingerThickness, kFingerBreadth, kPhalanxMass));
+    spec.bodies.push_back(phalanx(std::string("hand_") + f.name + "_2", prox, at({0, 0, f.proximal}),
+                                  Eigen::Vector3d::UnitY(), f.distal, kFingerThickness, kFingerBreadth, kPhalanxMass));
     layout.fingers.push_back({dist, 1.2, k_dist});
   }
   // Thumb: from the palm's front face near the wrist, pointing out along +x when open (its own z =
@@ -137,11 +138,12 @@ SoftHandLayout add_soft_hand(RobotSpec& spec, const SoftHandParams& params) {
     const Eigen::Matrix3d R_P_T = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
     constexpr double kThumbWidth = 0.02, kThumbMass = 0.015;
     const int prox = static_cast<int>(spec.bodies.size());
-    spec.bodies.push_back(phalanx("hand_thumb_1", palm_index, at({0.5 * palm_size.x(), 0.0, 0.02}, R_P_T), -Eigen::Vector3d::UnitY(),
-                                  0.040, kThumbWidth, kThumbWidth, kThumbMass));
+    spec.bodies.push_back(phalanx("hand_thumb_1", palm_index, at({0.5 * palm_size.x(), 0.0, 0.02}, R_P_T),
+                                  -Eigen::Vector3d::UnitY(), 0.040, kThumbWidth, kThumbWidth, kThumbMass));
     layout.fingers.push_back({prox, 0.9, params.finger_stiffness});
     const int dist = static_cast<int>(spec.bodies.size());
-    spec.bodies.push_back(phalanx("hand_thumb_2", prox, at({0, 0, 0.040}), -Eigen::Vector3d::UnitY(), 0.035, kThumbWidth, kThumbWidth, kThumbMass));
+    spec.bodies.push_back(phalanx("hand_thumb_2", prox, at({0, 0, 0.040}), -Eigen::Vector3d::UnitY(), 0.035,
+                                  kThumbWidth, kThumbWidth, kThumbMass));
     layout.fingers.push_back({dist, 0.8, 0.5 * params.finger_stiffness});
   }
 
@@ -158,8 +160,9 @@ SoftHandLayout add_soft_hand(RobotSpec& spec, const SoftHandParams& params) {
   }
   const double m_palm = params.mass_kg - m_rest;
   if (!(m_palm > 0.05))
-    throw RobotError("hand mass " + std::to_string(params.mass_kg) + " kg is too small: the mount and fingers alone weigh " +
-                     std::to_string(m_rest) + " kg (need at least 0.05 kg more for the palm)");
+    throw RobotError("hand mass " + std::to_string(params.mass_kg) +
+                     " kg is too small: the mount and fingers alone weigh " + std::to_string(m_rest) +
+                     " kg (need at least 0.05 kg more for the palm)");
   const Eigen::Vector3d palm_com_E = (params.mass_kg * params.cog_E - moment_E) / m_palm;
   BodySpec& p = spec.bodies[static_cast<std::size_t>(palm_index)];
   p.mass = m_palm;

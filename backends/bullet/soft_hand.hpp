@@ -21,24 +21,24 @@
 namespace haptel::bullet {
 
 struct SoftHandParams {
-  double mass_kg = 0.5;                                  // whole hand, everything after the sensor
-  Eigen::Vector3d cog_E = Eigen::Vector3d(0, 0, 0.06);   // its centre of gravity in E, hand open
-  double wrist_stiffness = 20.0;   // N·m/rad about each axis; 0 = rigid wrist
-  double wrist_damping = 0.2;      // N·m·s/rad
-  double finger_stiffness = 0.6;   // N·m/rad at the proximal joints (distal joints: half)
-  double finger_damping = 0.004;   // N·m·s/rad
-  double finger_max_torque = 0.6;  // N·m, the synergy tendon's limit per joint
+  double mass_kg = 0.5;                                 // whole hand, everything after the sensor
+  Eigen::Vector3d cog_E = Eigen::Vector3d(0, 0, 0.06);  // its centre of gravity in E, hand open
+  double wrist_stiffness = 20.0;                        // N·m/rad about each axis; 0 = rigid wrist
+  double wrist_damping = 0.2;                           // N·m·s/rad
+  double finger_stiffness = 0.6;                        // N·m/rad at the proximal joints (distal joints: half)
+  double finger_damping = 0.004;                        // N·m·s/rad
+  double finger_max_torque = 0.6;                       // N·m, the synergy tendon's limit per joint
 };
 
 // One spring-driven finger joint.
 struct FingerJoint {
-  int body = -1;           // body index in the RobotSpec
-  double closed_rad = 0;   // joint angle at g_r = 1 (0 at g_r = 0)
-  double stiffness = 0;    // N·m/rad
+  int body = -1;          // body index in the RobotSpec
+  double closed_rad = 0;  // joint angle at g_r = 1 (0 at g_r = 0)
+  double stiffness = 0;   // N·m/rad
 };
 
 struct SoftHandLayout {
-  int hand_body = -1;   // the URDF `hand` link (the sensor's tool side)
+  int hand_body = -1;  // the URDF `hand` link (the sensor's tool side)
   int palm_body = -1;
   bool compliant_wrist = false;  // palm on a spherical joint (else fixed)
   std::vector<FingerJoint> fingers;

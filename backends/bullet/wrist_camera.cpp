@@ -14,10 +14,10 @@
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
-#include <thread>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <thread>
 
 namespace haptel::bullet {
 
@@ -87,8 +87,8 @@ Mesh make_sphere(int stacks, int slices) {
   Mesh m;
   auto p = [&](int i, int j) {
     const double th = kPi * i / stacks, ph = 2 * kPi * j / slices;
-    return Eigen::Vector3f(static_cast<float>(std::sin(th) * std::cos(ph)), static_cast<float>(std::sin(th) * std::sin(ph)),
-                           static_cast<float>(std::cos(th)));
+    return Eigen::Vector3f(static_cast<float>(std::sin(th) * std::cos(ph)),
+                           static_cast<float>(std::sin(th) * std::sin(ph)), static_cast<float>(std::cos(th)));
   };
   for (int i = 0; i < stacks; ++i) {
     for (int j = 0; j < slices; ++j) {
@@ -118,7 +118,8 @@ struct GlContext {
   int width = 0, height = 0;
 
   void open_display() {
-    auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    auto get_platform_display =
+        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
     auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
     EGLint major = 0, minor = 0;
     // 1. A device (a GPU, or Mesa's software device).
@@ -142,7 +143,8 @@ struct GlContext {
       EGLDisplay d = eglGetDisplay(EGL_DEFAULT_DISPLAY);
       if (d != EGL_NO_DISPLAY && eglInitialize(d, &major, &minor)) display = d;
     }
-    if (display == EGL_NO_DISPLAY) throw CameraError("no EGL display (install libegl-mesa0 and libgl1-mesa-dri for software rendering)");
+    if (display == EGL_NO_DISPLAY)
+      throw CameraError("no EGL display (install libegl-mesa0 and libgl1-mesa-dri for software rendering)");
   }
 
   void create_context() {
@@ -154,14 +156,16 @@ struct GlContext {
       const EGLint attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
       EGLConfig config;
       EGLint n = 0;
-      if (eglChooseConfig(display, attribs, &config, 1, &n) && n > 0) context = eglCreateContext(display, config, EGL_NO_CONTEXT, nullptr);
+      if (eglChooseConfig(display, attribs, &config, 1, &n) && n > 0)
+        context = eglCreateContext(display, config, EGL_NO_CONTEXT, nullptr);
     }
     if (context == EGL_NO_CONTEXT) throw CameraError(egl_error("eglCreateContext"));
   }
 
   void make_current() {
     if (eglGetCurrentContext() == context) return;
-    if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) throw CameraError(egl_error("eglMakeCurrent"));
+    if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context))
+      throw CameraError(egl_error("eglMakeCurrent"));
   }
   // Lets another thread make it current.
   void release() { eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
@@ -180,7 +184,8 @@ struct GlContext {
     glBindRenderbuffer(GL_RENDERBUFFER, depth);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw CameraError("the offscreen framebuffer is incomplete");
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw CameraError("the offscreen framebuffer is incomplete");
     width = w;
     height = h;
   }
@@ -290,8 +295,10 @@ WristCamera::WristCamera(const CameraSettings& settings) : settings_(settings), 
   gl_->frame_bgr = cv::Mat(settings_.height, settings_.width, CV_8UC3);
   if (!settings_.video_path.empty()) {
     const std::string ext = std::filesystem::path(settings_.video_path).extension().string();
-    const int fourcc = ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v') : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-    if (!gl_->video.open(settings_.video_path, cv::CAP_FFMPEG, fourcc, settings_.fps, cv::Size(settings_.width, settings_.height)))
+    const int fourcc =
+        ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v') : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+    if (!gl_->video.open(settings_.video_path, cv::CAP_FFMPEG, fourcc, settings_.fps,
+                         cv::Size(settings_.width, settings_.height)))
       throw CameraError("cannot open the video file " + settings_.video_path);
     gl_->start_encoder(settings_.width, settings_.height);
   }

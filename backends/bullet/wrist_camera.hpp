@@ -28,9 +28,9 @@ struct CameraSettings {
   int height = 240;
   double fov_y_deg = 70.0;
   double near_m = 0.01, far_m = 4.0;
-  double fps = 10.0;               // of simulated time: the video's frame rate
-  std::string video_path;          // "" = no video
-  std::string png_path;            // "" = no PNG
+  double fps = 10.0;       // of simulated time: the video's frame rate
+  std::string video_path;  // "" = no video
+  std::string png_path;    // "" = no PNG
 };
 
 class WristCamera {

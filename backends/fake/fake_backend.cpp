@@ -13,7 +13,8 @@ namespace {
 
 constexpr haptel_param_spec kParams[] = {
     {"period_s", HAPTEL_PARAM_NUMBER, "s", "0.008", "control period (UR5 CB3: 0.008, e-Series: 0.002)"},
-    {"clock", HAPTEL_PARAM_STRING, "", "stepped", "stepped (runtime steps it) or external (paces the loop like a robot)"},
+    {"clock", HAPTEL_PARAM_STRING, "", "stepped",
+     "stepped (runtime steps it) or external (paces the loop like a robot)"},
     {"q0", HAPTEL_PARAM_NUMBER_LIST, "rad", "0,-1.5708,1.5708,-1.5708,-1.5708,0", "initial joint positions"},
     {"lag_s", HAPTEL_PARAM_NUMBER, "s", "0.02", "time constant of the joint velocity response"},
     {"currents_A", HAPTEL_PARAM_NUMBER_LIST, "A", "0,0,0,0,0,0", "constant part of the motor currents"},
@@ -33,10 +34,12 @@ class FakeBackend final : public haptel::sdk::Backend {
     period_s_ = p.number("period_s");
     if (!(period_s_ > 0)) throw haptel::sdk::ConfigError("period_s: must be positive");
     const std::string clock = p.string("clock");
-    if (clock != "stepped" && clock != "external") throw haptel::sdk::ConfigError("clock: expected stepped or external, got '" + clock + "'");
+    if (clock != "stepped" && clock != "external")
+      throw haptel::sdk::ConfigError("clock: expected stepped or external, got '" + clock + "'");
     external_ = clock == "external";
     const auto q0 = p.numbers("q0");
-    if (q0.size() != 6) throw haptel::sdk::ConfigError("q0: expected 6 joint positions, got " + std::to_string(q0.size()));
+    if (q0.size() != 6)
+      throw haptel::sdk::ConfigError("q0: expected 6 joint positions, got " + std::to_string(q0.size()));
     const auto currents = p.numbers("currents_A");
     if (currents.size() != 6) throw haptel::sdk::ConfigError("currents_A: expected 6 values");
     const auto wrench = p.numbers("wrench_S");

@@ -8,37 +8,51 @@ namespace {
 constexpr haptel_param_spec kParams[] = {
     {"host", HAPTEL_PARAM_STRING, "", nullptr, "robot controller IP address or name"},
     {"rtde_port", HAPTEL_PARAM_INT, "", "30004", "RTDE port"},
-    {"script_port", HAPTEL_PARAM_INT, "", "30002", "port the URScript control program is sent to (30001 primary, 30002 secondary, 30003 realtime)"},
-    {"rtde_protocol", HAPTEL_PARAM_INT, "", "2", "highest RTDE protocol version to ask for (2; falls back to 1 when refused)"},
-    {"frequency_hz", HAPTEL_PARAM_NUMBER, "Hz", "0", "RTDE output rate = control rate; 0: the controller's maximum (125 CB3, 500 e-Series)"},
-    {"register_base", HAPTEL_PARAM_INT, "", "-1", "first RTDE register the control program uses; -1: 24 on PolyScope >= 3.9 / 5.3, else 0"},
+    {"script_port", HAPTEL_PARAM_INT, "", "30002",
+     "port the URScript control program is sent to (30001 primary, 30002 secondary, 30003 realtime)"},
+    {"rtde_protocol", HAPTEL_PARAM_INT, "", "2",
+     "highest RTDE protocol version to ask for (2; falls back to 1 when refused)"},
+    {"frequency_hz", HAPTEL_PARAM_NUMBER, "Hz", "0",
+     "RTDE output rate = control rate; 0: the controller's maximum (125 CB3, 500 e-Series)"},
+    {"register_base", HAPTEL_PARAM_INT, "", "-1",
+     "first RTDE register the control program uses; -1: 24 on PolyScope >= 3.9 / 5.3, else 0"},
     {"connect_timeout_s", HAPTEL_PARAM_NUMBER, "s", "2", "TCP connect and per-reply handshake timeout"},
-    {"read_timeout_s", HAPTEL_PARAM_NUMBER, "s", "0.1", "read_state returns E_TIMEOUT when no RTDE data package came for this long"},
-    {"activate_timeout_s", HAPTEL_PARAM_NUMBER, "s", "3", "activate fails when the control program has not reported ready within this"},
-    {"watchdog_s", HAPTEL_PARAM_NUMBER, "s", "0.05", "the robot program stops the arm and ends when write_command was not called for this long"},
+    {"read_timeout_s", HAPTEL_PARAM_NUMBER, "s", "0.1",
+     "read_state returns E_TIMEOUT when no RTDE data package came for this long"},
+    {"activate_timeout_s", HAPTEL_PARAM_NUMBER, "s", "3",
+     "activate fails when the control program has not reported ready within this"},
+    {"watchdog_s", HAPTEL_PARAM_NUMBER, "s", "0.05",
+     "the robot program stops the arm and ends when write_command was not called for this long"},
     {"accel_rad_s2", HAPTEL_PARAM_NUMBER, "rad/s^2", "10", "speedj acceleration (leading axis)"},
     {"stop_accel_rad_s2", HAPTEL_PARAM_NUMBER, "rad/s^2", "10", "stopj deceleration on stop, watchdog and deactivate"},
-    {"qd_limit_rad_s", HAPTEL_PARAM_NUMBER, "rad/s", "3.14159", "write_command refuses (and stops the arm on) any joint velocity above this"},
+    {"qd_limit_rad_s", HAPTEL_PARAM_NUMBER, "rad/s", "3.14159",
+     "write_command refuses (and stops the arm on) any joint velocity above this"},
     {"ft_host", HAPTEL_PARAM_STRING, "", "", "ATI Net F/T box IP address or name; \"\": no wrist sensor (w_S reads 0)"},
     {"ft_port", HAPTEL_PARAM_INT, "", "49152", "Net F/T RDT UDP port"},
-    {"ft_read_calibration", HAPTEL_PARAM_BOOL, "", "true", "read cfgcpf/cfgcpt and the units from http://ft_host/netftapi2.xml (else use ft_counts_per_*, N and N·m)"},
+    {"ft_read_calibration", HAPTEL_PARAM_BOOL, "", "true",
+     "read cfgcpf/cfgcpt and the units from http://ft_host/netftapi2.xml (else use ft_counts_per_*, N and N·m)"},
     {"ft_http_port", HAPTEL_PARAM_INT, "", "80", "Net F/T web server port"},
-    {"ft_counts_per_force", HAPTEL_PARAM_NUMBER, "counts/N", "1000000", "counts per newton when ft_read_calibration is false"},
-    {"ft_counts_per_torque", HAPTEL_PARAM_NUMBER, "counts/(N·m)", "1000000", "counts per newton-metre when ft_read_calibration is false"},
+    {"ft_counts_per_force", HAPTEL_PARAM_NUMBER, "counts/N", "1000000",
+     "counts per newton when ft_read_calibration is false"},
+    {"ft_counts_per_torque", HAPTEL_PARAM_NUMBER, "counts/(N·m)", "1000000",
+     "counts per newton-metre when ft_read_calibration is false"},
     {"ft_rpy", HAPTEL_PARAM_NUMBER_LIST, "rad", "0,0,0",
      "sensor mounting: roll,pitch,yaw (URDF rpy) of the ATI sensor's own frame in the model's S; w_S = R(rpy)·w_ATI"},
-    {"ft_timeout_s", HAPTEL_PARAM_NUMBER, "s", "0.1", "read_state returns E_TIMEOUT when the newest Net F/T record is older than this"},
+    {"ft_timeout_s", HAPTEL_PARAM_NUMBER, "s", "0.1",
+     "read_state returns E_TIMEOUT when the newest Net F/T record is older than this"},
 };
 
 uint16_t port(const sdk::Params& p, const char* key) {
   const int64_t v = p.integer(key);
-  if (v < 1 || v > 65535) throw sdk::ConfigError(std::string(key) + ": expected a port 1..65535, got " + std::to_string(v));
+  if (v < 1 || v > 65535)
+    throw sdk::ConfigError(std::string(key) + ": expected a port 1..65535, got " + std::to_string(v));
   return static_cast<uint16_t>(v);
 }
 
 double positive(const sdk::Params& p, const char* key) {
   const double v = p.number(key);
-  if (!(v > 0) || !std::isfinite(v)) throw sdk::ConfigError(std::string(key) + ": expected a positive number, got " + p.string(key));
+  if (!(v > 0) || !std::isfinite(v))
+    throw sdk::ConfigError(std::string(key) + ": expected a positive number, got " + p.string(key));
   return v;
 }
 }  // namespace
@@ -46,10 +60,17 @@ double positive(const sdk::Params& p, const char* key) {
 std::span<const haptel_param_spec> param_specs() { return kParams; }
 
 std::array<double, 9> rotation_rpy(double r, double p, double y) {
-  const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p), cy = std::cos(y), sy = std::sin(y);
-  return {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-          sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-          -sp,     cp * sr,                cp * cr};
+  const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p), cy = std::cos(y),
+               sy = std::sin(y);
+  return {cy * cp,
+          cy * sp * sr - sy * cr,
+          cy * sp * cr + sy * sr,
+          sy * cp,
+          sy * sp * sr + cy * cr,
+          sy * sp * cr - cy * sr,
+          -sp,
+          cp * sr,
+          cp * cr};
 }
 
 BackendConfig parse_config(const sdk::Params& p) {
@@ -63,10 +84,12 @@ BackendConfig parse_config(const sdk::Params& p) {
   c.rtde.protocol = static_cast<int>(proto);
   c.rtde.frequency_hz = p.number("frequency_hz");
   if (!(c.rtde.frequency_hz >= 0) || !std::isfinite(c.rtde.frequency_hz))
-    throw sdk::ConfigError("frequency_hz: expected 0 (the controller's maximum) or a positive rate, got " + p.string("frequency_hz"));
+    throw sdk::ConfigError("frequency_hz: expected 0 (the controller's maximum) or a positive rate, got " +
+                           p.string("frequency_hz"));
   const int64_t base = p.integer("register_base");
   if (base != -1 && (base < 0 || base > 42))
-    throw sdk::ConfigError("register_base: expected -1 (automatic) or 0..42 (six registers from there), got " + std::to_string(base));
+    throw sdk::ConfigError("register_base: expected -1 (automatic) or 0..42 (six registers from there), got " +
+                           std::to_string(base));
   c.rtde.register_base = static_cast<int>(base);
   c.rtde.connect_timeout_s = positive(p, "connect_timeout_s");
   c.rtde.reply_timeout_s = c.rtde.connect_timeout_s;
@@ -85,7 +108,8 @@ BackendConfig parse_config(const sdk::Params& p) {
   c.netft.calibration.counts_per_force = positive(p, "ft_counts_per_force");
   c.netft.calibration.counts_per_torque = positive(p, "ft_counts_per_torque");
   const auto rpy = p.numbers("ft_rpy");
-  if (rpy.size() != 3) throw sdk::ConfigError("ft_rpy: expected 3 numbers (roll,pitch,yaw in rad), got " + std::to_string(rpy.size()));
+  if (rpy.size() != 3)
+    throw sdk::ConfigError("ft_rpy: expected 3 numbers (roll,pitch,yaw in rad), got " + std::to_string(rpy.size()));
   for (double v : rpy)
     if (!std::isfinite(v)) throw sdk::ConfigError("ft_rpy: expected finite angles, got " + p.string("ft_rpy"));
   c.netft.R_S_A = rotation_rpy(rpy[0], rpy[1], rpy[2]);

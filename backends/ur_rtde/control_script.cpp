@@ -29,7 +29,9 @@ std::string control_script(const ControlScriptConfig& c) {
 
   // Indentation: two spaces per block; def and end in column 0 (URScript manual, "Connecting to URControl").
   std::string s;
-  auto line = [&s](int depth, const std::string& text) { s += std::string(2 * static_cast<std::size_t>(depth), ' ') + text + "\n"; };
+  auto line = [&s](int depth, const std::string& text) {
+    s += std::string(2 * static_cast<std::size_t>(depth), ' ') + text + "\n";
+  };
   line(0, "def haptel_speedj():");
   line(1, "# haptel ur_rtde backend: joint velocity streaming through RTDE registers " + reg(b, 0) + "..");
   line(1, "session = " + std::to_string(c.session));

@@ -78,7 +78,8 @@ Fd tcp_connect(const std::string& host, uint16_t port, double timeout_s) {
   if (rc != 0 && errno != EINPROGRESS) throw NetError("connect to " + where(host, port) + ": " + std::strerror(errno));
   if (rc != 0) {
     const int w = wait_for(fd.get(), POLLOUT, seconds_to_ns(timeout_s));
-    if (w == 0) throw NetError("connect to " + where(host, port) + ": no answer within " + std::to_string(timeout_s) + " s");
+    if (w == 0)
+      throw NetError("connect to " + where(host, port) + ": no answer within " + std::to_string(timeout_s) + " s");
     int err = 0;
     socklen_t len = sizeof err;
     getsockopt(fd.get(), SOL_SOCKET, SO_ERROR, &err, &len);
@@ -135,7 +136,9 @@ std::string http_get(const std::string& host, uint16_t port, const std::string& 
   char chunk[4096];
   for (;;) {
     const int w = wait_readable(fd.get(), deadline - monotonic_ns());
-    if (w == 0) throw NetError("HTTP GET " + path + " from " + where(host, port) + ": no complete reply within " + std::to_string(timeout_s) + " s");
+    if (w == 0)
+      throw NetError("HTTP GET " + path + " from " + where(host, port) + ": no complete reply within " +
+                     std::to_string(timeout_s) + " s");
     if (w < 0) throw NetError("HTTP GET " + path + " from " + where(host, port) + ": " + std::strerror(-w));
     const ssize_t k = ::recv(fd.get(), chunk, sizeof chunk, 0);
     if (k == 0) break;  // HTTP/1.0: the server closes after the body

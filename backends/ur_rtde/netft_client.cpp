@@ -73,7 +73,9 @@ void NetftClient::run() {
     }
     const double wait_s = streaming ? config_.restart_after_s : config_.retry_start_s;
     if (now - std::max(last_rx_ns, last_command_ns) > to_ns(wait_s)) {
-      if (streaming) log_(HAPTEL_LOG_WARN, "Net F/T " + config_.host + ": no record for " + std::to_string(config_.restart_after_s) + " s, sending the start command again");
+      if (streaming)
+        log_(HAPTEL_LOG_WARN, "Net F/T " + config_.host + ": no record for " + std::to_string(config_.restart_after_s) +
+                                  " s, sending the start command again");
       send_command(netft::kStartRealtime);
       last_command_ns = now;
       streaming = false;
@@ -84,7 +86,8 @@ void NetftClient::run() {
 
 void NetftClient::handle_datagram(const uint8_t* data, std::size_t n, int64_t rx_ns) {
   if (n == 0 || n % netft::kRecordSize != 0) {
-    if (!warned_size_) log_(HAPTEL_LOG_WARN, "Net F/T: dropped a " + std::to_string(n) + "-byte datagram (records are 36 bytes)");
+    if (!warned_size_)
+      log_(HAPTEL_LOG_WARN, "Net F/T: dropped a " + std::to_string(n) + "-byte datagram (records are 36 bytes)");
     warned_size_ = true;
     return;
   }
@@ -99,7 +102,8 @@ void NetftClient::handle_datagram(const uint8_t* data, std::size_t n, int64_t rx
     }
     if (pending_lost_ > 0 && rx_ns - last_loss_log_ns_ >= 1'000'000'000) {
       log_(HAPTEL_LOG_WARN, "Net F/T: " + std::to_string(pending_lost_) + " records lost (rdt_sequence gap before " +
-                                std::to_string(r.rdt_sequence) + "), " + std::to_string(lost_total_.load()) + " in total");
+                                std::to_string(r.rdt_sequence) + "), " + std::to_string(lost_total_.load()) +
+                                " in total");
       pending_lost_ = 0;
       last_loss_log_ns_ = rx_ns;
     }
@@ -110,7 +114,8 @@ void NetftClient::handle_datagram(const uint8_t* data, std::size_t n, int64_t rx
           log_(HAPTEL_LOG_ERROR, "Net F/T status " + netft::describe_status(r.status));
       } else if (!warned_status_) {
         warned_status_ = true;
-        log_(HAPTEL_LOG_WARN, "Net F/T status " + netft::describe_status(r.status) + " (a threshold configured in the box fired)");
+        log_(HAPTEL_LOG_WARN,
+             "Net F/T status " + netft::describe_status(r.status) + " (a threshold configured in the box fired)");
       }
     }
     const auto w_A = netft::wrench_SI(r, config_.calibration);
@@ -120,7 +125,8 @@ void NetftClient::handle_datagram(const uint8_t* data, std::size_t n, int64_t rx
     for (int row = 0; row < 3; ++row) {
       for (int part = 0; part < 2; ++part) {  // force, then torque: both turn with the same rotation
         double v = 0;
-        for (int col = 0; col < 3; ++col) v += R[static_cast<std::size_t>(3 * row + col)] * w_A[static_cast<std::size_t>(3 * part + col)];
+        for (int col = 0; col < 3; ++col)
+          v += R[static_cast<std::size_t>(3 * row + col)] * w_A[static_cast<std::size_t>(3 * part + col)];
         s.w_S[static_cast<std::size_t>(3 * part + row)] = v;
       }
     }

@@ -99,8 +99,10 @@ double torque_unit_in_Nm(std::string_view u) {
 
 namespace {
 std::string_view trim(std::string_view v) {
-  while (!v.empty() && (v.front() == ' ' || v.front() == '\t' || v.front() == '\r' || v.front() == '\n')) v.remove_prefix(1);
-  while (!v.empty() && (v.back() == ' ' || v.back() == '\t' || v.back() == '\r' || v.back() == '\n')) v.remove_suffix(1);
+  while (!v.empty() && (v.front() == ' ' || v.front() == '\t' || v.front() == '\r' || v.front() == '\n'))
+    v.remove_prefix(1);
+  while (!v.empty() && (v.back() == ' ' || v.back() == '\t' || v.back() == '\r' || v.back() == '\n'))
+    v.remove_suffix(1);
   return v;
 }
 
@@ -133,7 +135,8 @@ Calibration parse_netftapi2(std::string_view xml) {
   c.force_unit_N = force_unit_in_N(c.force_unit);
   c.torque_unit_Nm = torque_unit_in_Nm(c.torque_unit);
   if (c.force_unit_N == 0)
-    throw CalibrationError("netftapi2.xml: force unit <scfgfu> '" + c.force_unit + "' is not one of N, kN, lbf, klbf, kgf, gf");
+    throw CalibrationError("netftapi2.xml: force unit <scfgfu> '" + c.force_unit +
+                           "' is not one of N, kN, lbf, klbf, kgf, gf");
   if (c.torque_unit_Nm == 0)
     throw CalibrationError("netftapi2.xml: torque unit <scfgtu> '" + c.torque_unit +
                            "' is not one of Nm, N-m, Nmm, N-mm, kNm, lbf-in, lbf-ft, kgf-cm, kgf-m");

@@ -29,9 +29,9 @@ enum Command : uint16_t {
 std::array<uint8_t, kRequestSize> request(uint16_t command, uint32_t sample_count);
 
 struct Record {
-  uint32_t rdt_sequence = 0;  // +1 per record of the current request; wraps at 2^32
-  uint32_t ft_sequence = 0;   // the box's internal sample counter
-  uint32_t status = 0;        // 0 = healthy
+  uint32_t rdt_sequence = 0;        // +1 per record of the current request; wraps at 2^32
+  uint32_t ft_sequence = 0;         // the box's internal sample counter
+  uint32_t status = 0;              // 0 = healthy
   std::array<int32_t, 6> counts{};  // Fx Fy Fz Tx Ty Tz
 };
 Record parse_record(const uint8_t* p);  // reads exactly kRecordSize bytes
@@ -60,11 +60,11 @@ std::string describe_status(uint32_t status);
 
 // How raw counts become SI units: value = counts / counts_per_unit * unit_in_SI.
 struct Calibration {
-  double counts_per_force = 1e6;   // cfgcpf
-  double counts_per_torque = 1e6;  // cfgcpt
+  double counts_per_force = 1e6;                     // cfgcpf
+  double counts_per_torque = 1e6;                    // cfgcpt
   std::string force_unit = "N", torque_unit = "Nm";  // scfgfu, scfgtu as the box spells them
-  double force_unit_N = 1.0;       // one force_unit in N
-  double torque_unit_Nm = 1.0;     // one torque_unit in N·m
+  double force_unit_N = 1.0;                         // one force_unit in N
+  double torque_unit_Nm = 1.0;                       // one torque_unit in N·m
 };
 struct CalibrationError : std::runtime_error {
   using std::runtime_error::runtime_error;

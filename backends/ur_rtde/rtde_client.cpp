@@ -19,15 +19,23 @@ std::string reg(const char* prefix, int n) { return std::string(prefix) + std::t
 }  // namespace
 
 std::vector<std::string> RtdeClient::output_names(int b) {
-  return {"timestamp",   "actual_q",    "actual_qd",     "actual_current",
-          "robot_mode",  "safety_mode", "runtime_state", reg("output_int_register_", b),
-          reg("output_int_register_", b + 1), reg("output_int_register_", b + 2)};
+  return {"timestamp",
+          "actual_q",
+          "actual_qd",
+          "actual_current",
+          "robot_mode",
+          "safety_mode",
+          "runtime_state",
+          reg("output_int_register_", b),
+          reg("output_int_register_", b + 1),
+          reg("output_int_register_", b + 2)};
 }
 std::vector<std::string> RtdeClient::output_types() {
   return {"DOUBLE", "VECTOR6D", "VECTOR6D", "VECTOR6D", "INT32", "INT32", "UINT32", "INT32", "INT32", "INT32"};
 }
 std::vector<std::string> RtdeClient::input_names(int b) {
-  std::vector<std::string> n = {reg("input_int_register_", b), reg("input_int_register_", b + 1), reg("input_int_register_", b + 2)};
+  std::vector<std::string> n = {reg("input_int_register_", b), reg("input_int_register_", b + 1),
+                                reg("input_int_register_", b + 2)};
   for (int i = 0; i < 6; ++i) n.push_back(reg("input_double_register_", b + i));
   return n;
 }
@@ -48,7 +56,9 @@ void RtdeClient::set_error(const char* fmt, ...) {
 
 void RtdeClient::send_setup(const std::vector<uint8_t>& package) {
   const int e = net::send_all(fd_.get(), package.data(), package.size(), to_ns(config_.reply_timeout_s));
-  if (e != 0) throw net::NetError("RTDE " + config_.host + ":" + std::to_string(config_.port) + ": send failed: " + std::strerror(e));
+  if (e != 0)
+    throw net::NetError("RTDE " + config_.host + ":" + std::to_string(config_.port) +
+                        ": send failed: " + std::strerror(e));
 }
 
 std::vector<uint8_t> RtdeClient::request(const std::vector<uint8_t>& package, uint8_t reply_type) {
@@ -60,7 +70,8 @@ std::vector<uint8_t> RtdeClient::request(const std::vector<uint8_t>& package, ui
     for (;;) {
       const auto n = rx_.next(&f);
       if (n == rtde::FrameBuffer::Next::kNone) break;
-      if (n == rtde::FrameBuffer::Next::kBadHeader) throw rtde::ProtocolError(where + ": package size field < 3, stream out of step");
+      if (n == rtde::FrameBuffer::Next::kBadHeader)
+        throw rtde::ProtocolError(where + ": package size field < 3, stream out of step");
       if (f.type == reply_type) {
         std::vector<uint8_t> payload(f.payload.begin(), f.payload.end());
         rx_.compact();
@@ -89,13 +100,16 @@ void RtdeClient::connect() {
   // 1. Protocol version: ask for the highest, fall back to 1 (URCL RTDEClient::setupCommunication).
   protocol_ = 0;
   for (int v = config_.protocol; v >= 1; --v) {
-    if (rtde::parse_accepted(request(rtde::request_protocol_version(static_cast<uint16_t>(v)), rtde::kRequestProtocolVersion))) {
+    if (rtde::parse_accepted(
+            request(rtde::request_protocol_version(static_cast<uint16_t>(v)), rtde::kRequestProtocolVersion))) {
       protocol_ = v;
       break;
     }
     log_(HAPTEL_LOG_WARN, where + ": controller refused RTDE protocol version " + std::to_string(v));
   }
-  if (protocol_ == 0) throw rtde::ProtocolError(where + ": controller refused RTDE protocol versions 1.." + std::to_string(config_.protocol));
+  if (protocol_ == 0)
+    throw rtde::ProtocolError(where + ": controller refused RTDE protocol versions 1.." +
+                              std::to_string(config_.protocol));
 
   // 2. Controller version: CB3 or e-Series (maximum rate), and which registers exist.
   version_ = rtde::parse_controller_version(request(rtde::get_urcontrol_version(), rtde::kGetUrcontrolVersion));
@@ -103,12 +117,13 @@ void RtdeClient::connect() {
   if (protocol_ >= 2) {
     frequency_hz_ = config_.frequency_hz == 0 ? max_f : config_.frequency_hz;
     if (!(frequency_hz_ > 0 && frequency_hz_ <= max_f))
-      throw RtdeConfigError("frequency_hz " + std::to_string(config_.frequency_hz) + ": the controller (" + version_.text() +
-                            ") streams at most " + std::to_string(max_f) + " Hz");
+      throw RtdeConfigError("frequency_hz " + std::to_string(config_.frequency_hz) + ": the controller (" +
+                            version_.text() + ") streams at most " + std::to_string(max_f) + " Hz");
   } else {
     frequency_hz_ = max_f;  // v1 cannot choose: data comes at the maximum
     if (config_.frequency_hz != 0 && config_.frequency_hz != max_f)
-      log_(HAPTEL_LOG_WARN, where + ": RTDE v1 cannot set a frequency; using the controller's " + std::to_string(max_f) + " Hz");
+      log_(HAPTEL_LOG_WARN,
+           where + ": RTDE v1 cannot set a frequency; using the controller's " + std::to_string(max_f) + " Hz");
   }
   if (config_.register_base < 0) {
     register_base_ = version_.has_upper_registers() ? 24 : 0;
@@ -116,7 +131,8 @@ void RtdeClient::connect() {
     register_base_ = config_.register_base;
   }
   if (register_base_ < 0 || register_base_ + 5 > 47)
-    throw RtdeConfigError("register_base " + std::to_string(register_base_) + ": needs registers base..base+5 within 0..47");
+    throw RtdeConfigError("register_base " + std::to_string(register_base_) +
+                          ": needs registers base..base+5 within 0..47");
 
   // 3. Output recipe.
   const auto out_names = output_names(register_base_);
@@ -125,8 +141,9 @@ void RtdeClient::connect() {
   try {
     outputs_ = rtde::Recipe(out_names, out_reply.types, output_types());
   } catch (const rtde::ProtocolError& e) {
-    throw rtde::ProtocolError(where + " output recipe: " + e.what() +
-                              (register_base_ >= 24 ? " (registers 24..47 need PolyScope >= 3.9 / 5.3; try register_base: 0)" : ""));
+    throw rtde::ProtocolError(
+        where + " output recipe: " + e.what() +
+        (register_base_ >= 24 ? " (registers 24..47 need PolyScope >= 3.9 / 5.3; try register_base: 0)" : ""));
   }
   output_id_ = out_reply.recipe_id;
 
@@ -205,7 +222,8 @@ void RtdeClient::log_text(std::span<const uint8_t> payload) {
   try {
     const auto m = rtde::parse_text_message(payload, protocol_);
     const int level = m.level <= 1 ? HAPTEL_LOG_ERROR : m.level == 2 ? HAPTEL_LOG_WARN : HAPTEL_LOG_INFO;
-    log_(level, std::string("controller ") + rtde::level_name(m.level) + (m.source.empty() ? "" : " from " + m.source) + ": " + m.message);
+    log_(level, std::string("controller ") + rtde::level_name(m.level) + (m.source.empty() ? "" : " from " + m.source) +
+                    ": " + m.message);
   } catch (const std::exception& e) {
     log_(HAPTEL_LOG_WARN, std::string("unreadable RTDE text message: ") + e.what());
   }
@@ -253,8 +271,8 @@ RtdeClient::Result RtdeClient::read(RtdeState& out, int64_t timeout_ns) {
     const int64_t left = deadline - net::monotonic_ns();
     const int w = left > 0 ? net::wait_readable(fd_.get(), left) : 0;
     if (w == 0) {
-      set_error("no RTDE data package for %.0f ms (the robot sends one every %.1f ms)", static_cast<double>(timeout_ns) * 1e-6,
-                1e3 / frequency_hz_);
+      set_error("no RTDE data package for %.0f ms (the robot sends one every %.1f ms)",
+                static_cast<double>(timeout_ns) * 1e-6, 1e3 / frequency_hz_);
       return Result::kTimeout;
     }
     if (w < 0) {

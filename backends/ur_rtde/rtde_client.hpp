@@ -24,9 +24,9 @@ struct RtdeConfigError : std::runtime_error {
 struct RtdeClientConfig {
   std::string host;
   uint16_t port = 30004;
-  int protocol = 2;              // the highest version to ask for; falls back to 1 when refused
-  double frequency_hz = 0;       // 0: the controller's maximum (125 Hz CB3, 500 Hz e-Series)
-  int register_base = -1;        // -1: 24 when the controller has registers 24..47, else 0
+  int protocol = 2;         // the highest version to ask for; falls back to 1 when refused
+  double frequency_hz = 0;  // 0: the controller's maximum (125 Hz CB3, 500 Hz e-Series)
+  int register_base = -1;   // -1: 24 when the controller has registers 24..47, else 0
   double connect_timeout_s = 2.0;
   double reply_timeout_s = 1.0;  // per handshake reply
   double send_timeout_s = 0.05;  // per input package

@@ -42,7 +42,8 @@ std::string join_names(const std::vector<std::string>& names) {
     list += n;
   }
   if (list.size() > kMaxNameListBytes)
-    throw ProtocolError("RTDE setup name list is " + std::to_string(list.size()) + " bytes, the controller accepts at most 2048");
+    throw ProtocolError("RTDE setup name list is " + std::to_string(list.size()) +
+                        " bytes, the controller accepts at most 2048");
   return list;
 }
 }  // namespace
@@ -67,16 +68,19 @@ std::vector<uint8_t> start() { return package(kStart, {}); }
 std::vector<uint8_t> pause() { return package(kPause, {}); }
 
 std::string ControllerVersion::text() const {
-  return std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix) + "." + std::to_string(build);
+  return std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix) + "." +
+         std::to_string(build);
 }
 
 bool parse_accepted(std::span<const uint8_t> payload) {
-  if (payload.size() != 1) throw ProtocolError("expected a 1-byte accepted flag, got " + std::to_string(payload.size()) + " bytes");
+  if (payload.size() != 1)
+    throw ProtocolError("expected a 1-byte accepted flag, got " + std::to_string(payload.size()) + " bytes");
   return payload[0] != 0;
 }
 
 ControllerVersion parse_controller_version(std::span<const uint8_t> p) {
-  if (p.size() != 16) throw ProtocolError("controller version reply has " + std::to_string(p.size()) + " bytes, expected 16");
+  if (p.size() != 16)
+    throw ProtocolError("controller version reply has " + std::to_string(p.size()) + " bytes, expected 16");
   return {be::get_u32(p.data()), be::get_u32(p.data() + 4), be::get_u32(p.data() + 8), be::get_u32(p.data() + 12)};
 }
 
@@ -119,33 +123,42 @@ TextMessage parse_text_message(std::span<const uint8_t> p, int protocol) {
   };
   take(m.message);
   take(m.source);
-  if (at + 1 != p.size()) throw ProtocolError("v2 text message has " + std::to_string(p.size() - at) + " bytes after the source, expected 1 (level)");
+  if (at + 1 != p.size())
+    throw ProtocolError("v2 text message has " + std::to_string(p.size() - at) +
+                        " bytes after the source, expected 1 (level)");
   m.level = p[at];
   return m;
 }
 
 const char* level_name(uint8_t level) {
   switch (level) {
-    case 0: return "exception";
-    case 1: return "error";
-    case 2: return "warning";
-    case 3: return "info";
-    default: return "message";
+    case 0:
+      return "exception";
+    case 1:
+      return "error";
+    case 2:
+      return "warning";
+    case 3:
+      return "info";
+    default:
+      return "message";
   }
 }
 
 Recipe::Recipe(const std::vector<std::string>& names, const std::vector<std::string>& types,
                const std::vector<std::string>& expected) {
   if (names.size() != types.size())
-    throw ProtocolError("the controller answered " + std::to_string(types.size()) + " types for " + std::to_string(names.size()) + " names");
+    throw ProtocolError("the controller answered " + std::to_string(types.size()) + " types for " +
+                        std::to_string(names.size()) + " names");
   for (std::size_t i = 0; i < names.size(); ++i) {
     const std::string& t = types[i];
-    if (t == "NOT_FOUND")
-      throw ProtocolError("the controller does not know RTDE field '" + names[i] + "' (NOT_FOUND)");
+    if (t == "NOT_FOUND") throw ProtocolError("the controller does not know RTDE field '" + names[i] + "' (NOT_FOUND)");
     if (t == "IN_USE")
-      throw ProtocolError("RTDE input '" + names[i] + "' is IN_USE: another RTDE client (a ROS driver, ur_rtde, a fieldbus) owns it");
+      throw ProtocolError("RTDE input '" + names[i] +
+                          "' is IN_USE: another RTDE client (a ROS driver, ur_rtde, a fieldbus) owns it");
     const std::size_t size = type_size(t);
-    if (size == 0) throw ProtocolError("RTDE field '" + names[i] + "' has type '" + t + "', which this client cannot decode");
+    if (size == 0)
+      throw ProtocolError("RTDE field '" + names[i] + "' has type '" + t + "', which this client cannot decode");
     if (!expected.empty() && expected[i] != t)
       throw ProtocolError("RTDE field '" + names[i] + "' has type " + t + ", expected " + expected[i]);
     fields_.push_back({names[i], t, bytes_, size});

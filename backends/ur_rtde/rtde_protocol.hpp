@@ -35,8 +35,8 @@ enum PackageType : uint8_t {
 };
 
 constexpr std::size_t kHeaderSize = 3;
-constexpr std::size_t kMaxPackageSize = 65535;  // the uint16 size field
-constexpr std::size_t kMaxNameListBytes = 2048; // UR's limit on one setup request's name list
+constexpr std::size_t kMaxPackageSize = 65535;   // the uint16 size field
+constexpr std::size_t kMaxNameListBytes = 2048;  // UR's limit on one setup request's name list
 
 // Bytes one value of an RTDE type takes on the wire; 0 for a name that is not a type (NOT_FOUND, IN_USE,
 // STRING, whose size no source gives).

@@ -15,7 +15,8 @@ std::size_t send_script(const std::string& host, uint16_t port, const std::strin
   net::Fd fd = net::tcp_connect(host, port, connect_timeout_s);
   const int64_t timeout_ns = static_cast<int64_t>(std::llround(connect_timeout_s * 1e9));
   if (const int e = net::send_all(fd.get(), program.data(), program.size(), timeout_ns); e != 0)
-    throw net::NetError("sending the URScript program to " + host + ":" + std::to_string(port) + ": " + std::strerror(e));
+    throw net::NetError("sending the URScript program to " + host + ":" + std::to_string(port) + ": " +
+                        std::strerror(e));
   std::size_t received = 0;
   const int64_t deadline = net::monotonic_ns() + static_cast<int64_t>(std::llround(read_timeout_s * 1e9));
   char buf[512];

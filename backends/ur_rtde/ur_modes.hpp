@@ -7,11 +7,11 @@
 namespace haptel::ur_rtde {
 
 namespace ur {
-constexpr int32_t kRobotModeRunning = 7;      // robot_mode: powered, brakes released
-constexpr int32_t kSafetyNormal = 1;          // safety_mode
-constexpr int32_t kSafetyReduced = 2;         // a normal operating mode with the reduced limit set
+constexpr int32_t kRobotModeRunning = 7;  // robot_mode: powered, brakes released
+constexpr int32_t kSafetyNormal = 1;      // safety_mode
+constexpr int32_t kSafetyReduced = 2;     // a normal operating mode with the reduced limit set
 constexpr int32_t kSafetyProtectiveStop = 3;
-constexpr uint32_t kRuntimePlaying = 2;       // runtime_state: a program is running
+constexpr uint32_t kRuntimePlaying = 2;  // runtime_state: a program is running
 }  // namespace ur
 
 const char* robot_mode_name(int32_t ur_robot_mode);

@@ -67,11 +67,13 @@ class UrRtdeBackend final : public sdk::Backend {
     if (active_) return HAPTEL_OK;
     if (const haptel_status st = pull(to_ns(cfg_.read_timeout_s)); st != HAPTEL_OK) return st;
     if (haptel_safety_mode(last_.safety_mode) != HAPTEL_SAFETY_NORMAL)
-      return fail(HAPTEL_E_FAULT, "cannot activate: the robot reports safety mode " + std::to_string(last_.safety_mode) + " (" +
-                                      safety_mode_name(last_.safety_mode) + "); clear it on the teach pendant");
+      return fail(HAPTEL_E_FAULT, "cannot activate: the robot reports safety mode " +
+                                      std::to_string(last_.safety_mode) + " (" + safety_mode_name(last_.safety_mode) +
+                                      "); clear it on the teach pendant");
     if (last_.robot_mode != ur::kRobotModeRunning)
       return fail(HAPTEL_E_FAULT, "cannot activate: robot mode " + std::to_string(last_.robot_mode) + " (" +
-                                      robot_mode_name(last_.robot_mode) + "); power the arm on and release the brakes first");
+                                      robot_mode_name(last_.robot_mode) +
+                                      "); power the arm on and release the brakes first");
 
     // A fresh session id: the program ignores register values that do not carry it (an earlier run's).
     session_ = static_cast<int32_t>((net::monotonic_ns() / 1000) % 2000000000) + 1;
@@ -104,17 +106,22 @@ class UrRtdeBackend final : public sdk::Backend {
         stop();
         return st;
       }
-      if (last_.program_session == session_ && last_.program_state == kProgramWaiting && last_.runtime_state == ur::kRuntimePlaying) break;
+      if (last_.program_session == session_ && last_.program_state == kProgramWaiting &&
+          last_.runtime_state == ur::kRuntimePlaying)
+        break;
       if (haptel_safety_mode(last_.safety_mode) != HAPTEL_SAFETY_NORMAL) {
         stop();
-        return fail(HAPTEL_E_FAULT, std::string("safety mode ") + safety_mode_name(last_.safety_mode) + " while the control program started");
+        return fail(HAPTEL_E_FAULT, std::string("safety mode ") + safety_mode_name(last_.safety_mode) +
+                                        " while the control program started");
       }
       if (net::monotonic_ns() > deadline) {
         stop();
-        return fail(HAPTEL_E_TIMEOUT, "the URScript control program sent to " + cfg_.rtde.host + ":" + std::to_string(cfg_.script_port) +
-                                          " did not report ready within " + std::to_string(cfg_.activate_timeout_s) +
-                                          " s (runtime_state " + runtime_state_name(last_.runtime_state) +
-                                          "; an e-Series robot must be in Remote Control mode; check the pendant's log for a script error)");
+        return fail(
+            HAPTEL_E_TIMEOUT,
+            "the URScript control program sent to " + cfg_.rtde.host + ":" + std::to_string(cfg_.script_port) +
+                " did not report ready within " + std::to_string(cfg_.activate_timeout_s) + " s (runtime_state " +
+                runtime_state_name(last_.runtime_state) +
+                "; an e-Series robot must be in Remote Control mode; check the pendant's log for a script error)");
       }
     }
     active_ = true;
@@ -144,7 +151,8 @@ class UrRtdeBackend final : public sdk::Backend {
       const NetftSample f = ft_->latest();
       const int64_t age = net::monotonic_ns() - f.rx_ns;
       if (age > to_ns(cfg_.ft_timeout_s))
-        return fail(HAPTEL_E_TIMEOUT, "no Net F/T record from " + cfg_.netft.host + " for " + std::to_string(age / 1000000) + " ms (limit " +
+        return fail(HAPTEL_E_TIMEOUT, "no Net F/T record from " + cfg_.netft.host + " for " +
+                                          std::to_string(age / 1000000) + " ms (limit " +
                                           std::to_string(std::llround(cfg_.ft_timeout_s * 1e3)) + " ms)");
       for (int i = 0; i < 6; ++i) s.w_S[i] = f.w_S[static_cast<std::size_t>(i)];
       s.w_S_t_ns = f.rx_ns + clock_offset_ns_;  // host receive time on the controller's clock
@@ -155,13 +163,14 @@ class UrRtdeBackend final : public sdk::Backend {
     s.g_r_measured = std::numeric_limits<double>::quiet_NaN();  // the hand is not part of this backend
 
     const bool program_ok = last_.program_session == session_ && last_.runtime_state == ur::kRuntimePlaying;
-    s.robot_mode = stopped_ ? HAPTEL_ROBOT_STOPPED
+    s.robot_mode = stopped_                                                             ? HAPTEL_ROBOT_STOPPED
                    : active_ && program_ok && last_.robot_mode == ur::kRobotModeRunning ? HAPTEL_ROBOT_RUNNING
                                                                                         : HAPTEL_ROBOT_IDLE;
     s.safety_mode = haptel_safety_mode(last_.safety_mode);
     s.safety_detail[0] = '\0';
     if (s.safety_mode != HAPTEL_SAFETY_NORMAL) {
-      std::snprintf(s.safety_detail, sizeof s.safety_detail, "UR safety_mode %d (%s)", last_.safety_mode, safety_mode_name(last_.safety_mode));
+      std::snprintf(s.safety_detail, sizeof s.safety_detail, "UR safety_mode %d (%s)", last_.safety_mode,
+                    safety_mode_name(last_.safety_mode));
     } else if (active_ && !stopped_) {
       // The program we rely on for motion (and for the watchdog) must be the one running.
       if (last_.program_session != session_) {
@@ -170,12 +179,15 @@ class UrRtdeBackend final : public sdk::Backend {
       } else if (last_.runtime_state != ur::kRuntimePlaying) {
         s.safety_mode = HAPTEL_SAFETY_FAULT;
         if (last_.program_state == kProgramCommandTimeout)
-          std::snprintf(s.safety_detail, sizeof s.safety_detail, "watchdog: no command for %.0f ms, program stopped the arm", cfg_.watchdog_s * 1e3);
+          std::snprintf(s.safety_detail, sizeof s.safety_detail,
+                        "watchdog: no command for %.0f ms, program stopped the arm", cfg_.watchdog_s * 1e3);
         else
-          std::snprintf(s.safety_detail, sizeof s.safety_detail, "control program not running (runtime_state %s)", runtime_state_name(last_.runtime_state));
+          std::snprintf(s.safety_detail, sizeof s.safety_detail, "control program not running (runtime_state %s)",
+                        runtime_state_name(last_.runtime_state));
       } else if (last_.robot_mode != ur::kRobotModeRunning) {
         s.safety_mode = HAPTEL_SAFETY_FAULT;
-        std::snprintf(s.safety_detail, sizeof s.safety_detail, "robot mode %d (%s)", last_.robot_mode, robot_mode_name(last_.robot_mode));
+        std::snprintf(s.safety_detail, sizeof s.safety_detail, "robot mode %d (%s)", last_.robot_mode,
+                      robot_mode_name(last_.robot_mode));
       }
     }
     return HAPTEL_OK;
@@ -191,15 +203,18 @@ class UrRtdeBackend final : public sdk::Backend {
     RtdeInputs in;
     in.session = session_;
     switch (c.mode) {
-      case HAPTEL_CMD_HOLD: in.mode = kModeHold; break;
+      case HAPTEL_CMD_HOLD:
+        in.mode = kModeHold;
+        break;
       case HAPTEL_CMD_JOINT_VELOCITY:
         in.mode = kModeVelocity;
         for (int i = 0; i < 6; ++i) {
           if (!std::isfinite(c.qd[i]) || std::fabs(c.qd[i]) > cfg_.qd_limit_rad_s) {
             stop();
             char b[128];
-            std::snprintf(b, sizeof b, "joint %d velocity %g rad/s is not finite or exceeds qd_limit_rad_s %g: arm stopped", i + 1, c.qd[i],
-                          cfg_.qd_limit_rad_s);
+            std::snprintf(b, sizeof b,
+                          "joint %d velocity %g rad/s is not finite or exceeds qd_limit_rad_s %g: arm stopped", i + 1,
+                          c.qd[i], cfg_.qd_limit_rad_s);
             return fail(HAPTEL_E_INTERNAL, b);
           }
           in.qd[i] = c.qd[i];
@@ -232,7 +247,8 @@ class UrRtdeBackend final : public sdk::Backend {
     // 2. A stopj program on the script port: replaces the control program if the registers did not get
     // through (RTDE down, program stuck). Short timeouts: the robot may be unreachable.
     try {
-      send_script(cfg_.rtde.host, cfg_.script_port, stop_script(cfg_.stop_accel_rad_s2), std::min(0.2, cfg_.rtde.connect_timeout_s), 0.05);
+      send_script(cfg_.rtde.host, cfg_.script_port, stop_script(cfg_.stop_accel_rad_s2),
+                  std::min(0.2, cfg_.rtde.connect_timeout_s), 0.05);
     } catch (const std::exception& e) {
       host_.error(std::string("stop: could not send stopj to the script port: ") + e.what() +
                   " (the control program's watchdog stops the arm within watchdog_s)");
@@ -252,21 +268,27 @@ class UrRtdeBackend final : public sdk::Backend {
     } catch (const std::exception& e) {
       return fail(HAPTEL_E_IO, e.what());
     }
-    if (const haptel_status st = pull(to_ns(std::max(cfg_.read_timeout_s, cfg_.rtde.connect_timeout_s))); st != HAPTEL_OK) return st;
+    if (const haptel_status st = pull(to_ns(std::max(cfg_.read_timeout_s, cfg_.rtde.connect_timeout_s)));
+        st != HAPTEL_OK)
+      return st;
     if (!cfg_.ft_enabled) return HAPTEL_OK;
 
     NetftConfig ft = cfg_.netft;
     if (cfg_.ft_read_calibration) {
       try {
-        ft.calibration = netft::parse_netftapi2(net::http_get(ft.host, cfg_.ft_http_port, "/netftapi2.xml", cfg_.rtde.connect_timeout_s));
+        ft.calibration = netft::parse_netftapi2(
+            net::http_get(ft.host, cfg_.ft_http_port, "/netftapi2.xml", cfg_.rtde.connect_timeout_s));
       } catch (const netft::CalibrationError& e) {
         return fail(HAPTEL_E_CONFIG, "Net F/T " + ft.host + ": " + e.what());
       } catch (const std::exception& e) {
-        return fail(HAPTEL_E_IO, std::string("Net F/T calibration (set ft_read_calibration: false to use ft_counts_per_*): ") + e.what());
+        return fail(
+            HAPTEL_E_IO,
+            std::string("Net F/T calibration (set ft_read_calibration: false to use ft_counts_per_*): ") + e.what());
       }
     }
-    host_.info("Net F/T " + ft.host + ": " + std::to_string(ft.calibration.counts_per_force) + " counts/" + ft.calibration.force_unit +
-               ", " + std::to_string(ft.calibration.counts_per_torque) + " counts/" + ft.calibration.torque_unit);
+    host_.info("Net F/T " + ft.host + ": " + std::to_string(ft.calibration.counts_per_force) + " counts/" +
+               ft.calibration.force_unit + ", " + std::to_string(ft.calibration.counts_per_torque) + " counts/" +
+               ft.calibration.torque_unit);
     try {
       ft_ = std::make_unique<NetftClient>(ft, log);
       ft_->start();
@@ -274,8 +296,9 @@ class UrRtdeBackend final : public sdk::Backend {
       return fail(HAPTEL_E_IO, e.what());
     }
     if (!ft_->wait_first(std::max(cfg_.ft_timeout_s, cfg_.rtde.connect_timeout_s)))
-      return fail(HAPTEL_E_TIMEOUT, "no RDT record from Net F/T " + ft.host + ":" + std::to_string(ft.port) + " within " +
-                                        std::to_string(std::max(cfg_.ft_timeout_s, cfg_.rtde.connect_timeout_s)) + " s");
+      return fail(HAPTEL_E_TIMEOUT,
+                  "no RDT record from Net F/T " + ft.host + ":" + std::to_string(ft.port) + " within " +
+                      std::to_string(std::max(cfg_.ft_timeout_s, cfg_.rtde.connect_timeout_s)) + " s");
     return HAPTEL_OK;
   }
 
@@ -293,10 +316,13 @@ class UrRtdeBackend final : public sdk::Backend {
   haptel_status pull(int64_t timeout_ns) {
     if (!rtde_) return fail(HAPTEL_E_STATE, "not connected");
     switch (rtde_->read(last_, timeout_ns)) {
-      case RtdeClient::Result::kOk: break;
-      case RtdeClient::Result::kTimeout: return fail(HAPTEL_E_TIMEOUT, rtde_->error());
+      case RtdeClient::Result::kOk:
+        break;
+      case RtdeClient::Result::kTimeout:
+        return fail(HAPTEL_E_TIMEOUT, rtde_->error());
       case RtdeClient::Result::kClosed:
-      case RtdeClient::Result::kError: return fail(HAPTEL_E_IO, rtde_->error());
+      case RtdeClient::Result::kError:
+        return fail(HAPTEL_E_IO, rtde_->error());
     }
     // Controller clock minus host clock, from the least-delayed packages: a receive delay only lowers the
     // candidate, so a slowly decaying maximum tracks the true offset (and clock drift, up to 1.25 ms/s).

@@ -7,8 +7,8 @@
 #include <array>
 #include <atomic>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <span>
 #include <string>
@@ -53,8 +53,10 @@ class ArmbandSerial final : public sdk::HapticDevice {
       throw sdk::ConfigError("period_s: expected a number of seconds in [0.01, 0.4], got " + p.string("period_s"));
     const int64_t baud = p.integer("baud");
     if (baud <= 0 || baud > 4000000 || !termios_speed(static_cast<uint32_t>(baud)))
-      throw sdk::ConfigError("baud: expected a standard rate (9600, 19200, 38400, 57600, 115200, 230400, "
-                             "460800, 921600, ...), got " + p.string("baud"));
+      throw sdk::ConfigError(
+          "baud: expected a standard rate (9600, 19200, 38400, 57600, 115200, 230400, "
+          "460800, 921600, ...), got " +
+          p.string("baud"));
     const auto format = parse_wire_format(p.string("format"));
     if (!format) throw sdk::ConfigError("format: expected 'paper' or 'framed', got '" + p.string("format") + "'");
     const double reconnect_max_s = p.number("reconnect_max_s");
@@ -105,8 +107,7 @@ class ArmbandSerial final : public sdk::HapticDevice {
 
   haptel_status write(uint32_t site_index, int64_t /*t_ns*/, std::span<const double> intensity) override {
     if (site_index >= ports_.size()) return fail(HAPTEL_E_CONFIG, "write: site index out of range");
-    if (intensity.size() != HAPTEL_ARMBAND_N_MOTORS)
-      return fail(HAPTEL_E_CONFIG, "write: expected 4 intensities");
+    if (intensity.size() != HAPTEL_ARMBAND_N_MOTORS) return fail(HAPTEL_E_CONFIG, "write: expected 4 intensities");
     if (!running_.load(std::memory_order_acquire)) return fail(HAPTEL_E_STATE, "write: not started, or stopped");
     MotorBytes motors{};
     for (std::size_t i = 0; i < motors.size(); ++i) motors[i] = intensity_to_byte(intensity[i]);

@@ -159,8 +159,7 @@ void PortWriter::run() noexcept {
         ++failed_attempts;
         if (!outage_reported)
           host_.warn(config_.site + ": cannot open " + config_.path + " (" + r.error +
-                     "); retrying with backoff up to " + seconds_text(config_.reconnect_max) +
-                     ", the run goes on");
+                     "); retrying with backoff up to " + seconds_text(config_.reconnect_max) + ", the run goes on");
         outage_reported = true;
         next_open = now + backoff;
         backoff = std::min(backoff * 2, config_.reconnect_max);
@@ -227,7 +226,8 @@ void PortWriter::run() noexcept {
   }
   if (closing && !delivered)
     host_.warn(config_.site + ": could not deliver the all-zero packet to " + config_.path + " within " +
-               seconds_text(config_.stop_flush_timeout) + " (" + (fd >= 0 ? "far end not reading" : "port unavailable") +
+               seconds_text(config_.stop_flush_timeout) + " (" +
+               (fd >= 0 ? "far end not reading" : "port unavailable") +
                "); the armband firmware switches its motors off after " + std::to_string(HAPTEL_ARMBAND_TIMEOUT_MS) +
                " ms without packets");
 }

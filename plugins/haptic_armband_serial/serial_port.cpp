@@ -13,11 +13,10 @@ namespace haptel::armband {
 
 std::optional<unsigned> termios_speed(uint32_t baud) {
   static constexpr std::pair<uint32_t, speed_t> kSpeeds[] = {
-      {1200, B1200},     {2400, B2400},       {4800, B4800},       {9600, B9600},
-      {19200, B19200},   {38400, B38400},     {57600, B57600},     {115200, B115200},
-      {230400, B230400}, {460800, B460800},   {500000, B500000},   {576000, B576000},
-      {921600, B921600}, {1000000, B1000000}, {1500000, B1500000}, {2000000, B2000000},
-      {3000000, B3000000},
+      {1200, B1200},       {2400, B2400},       {4800, B4800},     {9600, B9600},       {19200, B19200},
+      {38400, B38400},     {57600, B57600},     {115200, B115200}, {230400, B230400},   {460800, B460800},
+      {500000, B500000},   {576000, B576000},   {921600, B921600}, {1000000, B1000000}, {1500000, B1500000},
+      {2000000, B2000000}, {3000000, B3000000},
   };
   for (const auto& [rate, speed] : kSpeeds)
     if (rate == baud) return speed;
@@ -54,8 +53,7 @@ OpenResult open_serial(const std::string& path, uint32_t baud) {
   tio.c_iflag &= ~static_cast<tcflag_t>(IXON | IXOFF | IXANY);
   tio.c_cc[VMIN] = 0;
   tio.c_cc[VTIME] = 0;
-  if (::cfsetispeed(&tio, *speed) != 0 || ::cfsetospeed(&tio, *speed) != 0 ||
-      ::tcsetattr(fd, TCSANOW, &tio) != 0) {
+  if (::cfsetispeed(&tio, *speed) != 0 || ::cfsetospeed(&tio, *speed) != 0 || ::tcsetattr(fd, TCSANOW, &tio) != 0) {
     r.error = errno_text("tcsetattr", errno);
     ::close(fd);
     return r;

@@ -12,8 +12,8 @@ namespace haptel::armband {
 std::optional<unsigned> termios_speed(uint32_t baud);
 
 struct OpenResult {
-  int fd = -1;         // >= 0 on success
-  std::string error;   // on failure: what failed and why, e.g. "open: No such file or directory"
+  int fd = -1;        // >= 0 on success
+  std::string error;  // on failure: what failed and why, e.g. "open: No such file or directory"
 };
 
 // Opens `path` read/write, O_NONBLOCK | O_NOCTTY | O_CLOEXEC, and sets it raw 8N1 at `baud`, no flow

@@ -50,9 +50,9 @@ extern "C" {
 #define HAPTEL_ARMBAND_OFS_CRC 6
 
 /* Timing contract. */
-#define HAPTEL_ARMBAND_TIMEOUT_MS 500u        /* firmware: all motors off after this without a valid packet */
-#define HAPTEL_ARMBAND_PAPER_IDLE_US 2000u    /* firmware, paper format: idle gap that starts a new packet */
-#define HAPTEL_ARMBAND_MIN_SPACING_US 5000u   /* host: minimum time between the starts of two packets */
+#define HAPTEL_ARMBAND_TIMEOUT_MS 500u      /* firmware: all motors off after this without a valid packet */
+#define HAPTEL_ARMBAND_PAPER_IDLE_US 2000u  /* firmware, paper format: idle gap that starts a new packet */
+#define HAPTEL_ARMBAND_MIN_SPACING_US 5000u /* host: minimum time between the starts of two packets */
 #define HAPTEL_ARMBAND_DEFAULT_BAUD 115200u
 
 /* One step of CRC-8/SMBUS (MSB first). */

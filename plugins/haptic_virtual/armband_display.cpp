@@ -31,7 +31,7 @@ std::string render_refresh(const std::string* lines, int n_lines, bool first) {
   std::string out;
   if (!first && n_lines > 0) out += "\033[" + std::to_string(n_lines) + "F";  // to column 1, n lines up
   for (int i = 0; i < n_lines; ++i) {
-    out += '\r';  // column 1 even if the terminal's output processing (ONLCR) is off
+    out += '\r';                   // column 1 even if the terminal's output processing (ONLCR) is off
     if (!first) out += "\033[2K";  // clear the old line
     out += lines[i];
     out += '\n';

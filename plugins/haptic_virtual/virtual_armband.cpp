@@ -5,14 +5,14 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <array>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -91,10 +91,14 @@ class VirtualArmband final : public sdk::HapticDevice {
       throw sdk::ConfigError("period_s: expected a number of seconds in [0.01, 1], got " + p.string("period_s"));
     period_ns_ = std::llround(period_s * 1e9);
     const std::string display = p.string("display");
-    if (display == "on") display_ = true;
-    else if (display == "off") display_ = false;
-    else if (display == "auto") display_ = host.realtime() && ::isatty(STDOUT_FILENO) == 1;
-    else throw sdk::ConfigError("display: expected auto, on or off, got '" + display + "'");
+    if (display == "on")
+      display_ = true;
+    else if (display == "off")
+      display_ = false;
+    else if (display == "auto")
+      display_ = host.realtime() && ::isatty(STDOUT_FILENO) == 1;
+    else
+      throw sdk::ConfigError("display: expected auto, on or off, got '" + display + "'");
     if (p.boolean("csv") && !host.out_dir().empty()) csv_path_ = claim_csv_path(host.out_dir());
     color_ = display_ && ::isatty(STDOUT_FILENO) == 1;
   }

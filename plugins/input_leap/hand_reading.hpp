@@ -23,10 +23,10 @@ struct ReadingRules {
 };
 
 struct HandReading {
-  bool tracking = false;       // a hand of the chosen kind, confident, with a well-defined frame H
-  HandInL pose;                // valid when tracking
-  bool clutch = false;         // only ever true when tracking
-  const char* why_not = "";    // static text saying why tracking is false
+  bool tracking = false;     // a hand of the chosen kind, confident, with a well-defined frame H
+  HandInL pose;              // valid when tracking
+  bool clutch = false;       // only ever true when tracking
+  const char* why_not = "";  // static text saying why tracking is false
 };
 
 HandReading read_hand(const LeapFrame& frame, const ReadingRules& rules);

@@ -51,9 +51,12 @@ LeapHand parse_hand(const json& h, const std::string& path) {
   LeapHand hand;
   hand.id = integer(member(h, path, "id"), join(path, "id"));
   const json& type = member(h, path, "type");
-  if (type == "right") hand.is_right = true;
-  else if (type == "left") hand.is_right = false;
-  else throw FrameError(join(path, "type"), "expected \"left\" or \"right\", got " + type.dump());
+  if (type == "right")
+    hand.is_right = true;
+  else if (type == "left")
+    hand.is_right = false;
+  else
+    throw FrameError(join(path, "type"), "expected \"left\" or \"right\", got " + type.dump());
   hand.palm_position_D_mm = vector3(h, path, "palmPosition");
   hand.palm_normal_D = vector3(h, path, "palmNormal");
   hand.direction_D = vector3(h, path, "direction");
@@ -92,8 +95,7 @@ ParsedMessage parse_message(std::string_view text) {
     doc = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     // e.byte is the 1-based position where parsing stopped.
-    throw std::invalid_argument("JSON syntax error at byte " + std::to_string(e.byte) + ": " +
-                                std::string(e.what()));
+    throw std::invalid_argument("JSON syntax error at byte " + std::to_string(e.byte) + ": " + std::string(e.what()));
   }
   ParsedMessage msg;
   if (!doc.is_object()) throw FrameError("", "expected a JSON object, got " + std::string(doc.type_name()));

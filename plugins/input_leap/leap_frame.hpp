@@ -32,9 +32,9 @@ struct LeapHand {
   double confidence = 1.0;      // 0..1; absent on the wire -> 1
   double pinch_strength = 0.0;  // 0..1; absent on the wire -> 0
   Eigen::Vector3d palm_position_D_mm = Eigen::Vector3d::Zero();
-  Eigen::Vector3d palm_normal_D = Eigen::Vector3d::Zero();  // out of the palm; unit on the wire
-  Eigen::Vector3d direction_D = Eigen::Vector3d::Zero();    // palm centre towards the fingers; unit
-  bool has_index = false;                                   // a pointable of type 1 with this handId
+  Eigen::Vector3d palm_normal_D = Eigen::Vector3d::Zero();    // out of the palm; unit on the wire
+  Eigen::Vector3d direction_D = Eigen::Vector3d::Zero();      // palm centre towards the fingers; unit
+  bool has_index = false;                                     // a pointable of type 1 with this handId
   Eigen::Vector3d index_dip_D_mm = Eigen::Vector3d::Zero();   // distal bone: dip joint ...
   Eigen::Vector3d index_btip_D_mm = Eigen::Vector3d::Zero();  // ... to bone tip
 };
@@ -52,8 +52,8 @@ enum class MessageKind { Frame, Version, Event, Other };
 
 struct ParsedMessage {
   MessageKind kind = MessageKind::Other;
-  LeapFrame frame;          // kind == Frame
-  int version = 0;          // kind == Version: the protocol version the service speaks
+  LeapFrame frame;              // kind == Frame
+  int version = 0;              // kind == Version: the protocol version the service speaks
   std::string service_version;  // kind == Version: "2.3.1+33747" (may be empty)
 };
 

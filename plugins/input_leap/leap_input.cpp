@@ -7,8 +7,8 @@
 // a lock-free triple buffer. sample() only reads that buffer and the clock, so the control loop never
 // waits for the device.
 #include <cerrno>
-#include <cstdio>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <haptel/sdk/plugin.hpp>
@@ -64,7 +64,8 @@ int64_t steady_now_ns() {
 
 double unit_interval(const haptel::sdk::Params& p, const char* key) {
   const double v = p.number(key);
-  if (!(v >= 0.0 && v <= 1.0)) throw ConfigError(std::string(key) + ": expected a number in [0, 1], got " + p.string(key));
+  if (!(v >= 0.0 && v <= 1.0))
+    throw ConfigError(std::string(key) + ": expected a number in [0, 1], got " + p.string(key));
   return v;
 }
 
@@ -83,7 +84,8 @@ class LeapInput final : public haptel::sdk::InputDevice {
     if (port < 1 || port > 65535) throw ConfigError("port: expected 1..65535, got " + p.string("port"));
     ws.port = static_cast<int>(port);
     ws.path = p.string("path");
-    if (ws.path.empty() || ws.path[0] != '/') throw ConfigError("path: expected a URL path starting with '/', got '" + ws.path + "'");
+    if (ws.path.empty() || ws.path[0] != '/')
+      throw ConfigError("path: expected a URL path starting with '/', got '" + ws.path + "'");
     ws.backoff_min_s = positive(p, "reconnect_min_s");
     ws.backoff_max_s = positive(p, "reconnect_max_s");
     if (ws.backoff_max_s < ws.backoff_min_s) throw ConfigError("reconnect_max_s: must be >= reconnect_min_s");
@@ -271,9 +273,9 @@ class LeapInput final : public haptel::sdk::InputDevice {
   leap::ReadingRules rules_;
   int64_t stale_timeout_ns_ = 0;
   std::unique_ptr<std::ofstream> recording_;
-  std::unique_ptr<leap::WsClient> client_;    // one of the two transports
+  std::unique_ptr<leap::WsClient> client_;  // one of the two transports
   std::unique_ptr<leap::LeapCClient> leapc_;
-  std::string source_;                          // where frames come from, for messages
+  std::string source_;  // where frames come from, for messages
   leap::LatestValue<Latest> latest_;
   bool running_ = false;
   // Owned by the I/O thread while running; read by stop() after the thread has joined.

@@ -82,7 +82,7 @@ struct LEAP_TRACKING_EVENT {
 };
 struct LEAP_CONNECTION_MESSAGE {
   uint32_t size;
-  int32_t type;  // EventType
+  int32_t type;         // EventType
   const void* pointer;  // the event; valid until the next poll
   uint32_t device_id;
 };

@@ -24,8 +24,8 @@ struct WsClientOptions {
 };
 
 struct WsClientEvents {
-  std::function<void()> on_open;                                 // connected; send requests now
-  std::function<void(const std::string& text)> on_text;          // one text message
+  std::function<void()> on_open;                                              // connected; send requests now
+  std::function<void(const std::string& text)> on_text;                       // one text message
   std::function<void(const std::string& reason, double retry_in_s)> on_down;  // failed or dropped
 };
 

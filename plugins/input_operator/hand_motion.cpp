@@ -21,8 +21,14 @@ double LeapVolume::reach(const Eigen::Vector3d& from_L, const Eigen::Vector3d& s
 
 HandMotion::HandMotion(const Eigen::Vector3d& start_L, const Eigen::Matrix3d& R_L_H, double g_open, double tremor_m,
                        double tremor_hz)
-    : from_L_(start_L), to_L_(start_L), from_R_(R_L_H), to_R_(R_L_H), g_from_(g_open), g_to_(g_open),
-      tremor_m_(tremor_m), tremor_hz_(tremor_hz) {}
+    : from_L_(start_L),
+      to_L_(start_L),
+      from_R_(R_L_H),
+      to_R_(R_L_H),
+      g_from_(g_open),
+      g_to_(g_open),
+      tremor_m_(tremor_m),
+      tremor_hz_(tremor_hz) {}
 
 double HandMotion::min_jerk(double s) {
   s = std::clamp(s, 0.0, 1.0);

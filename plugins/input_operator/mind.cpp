@@ -22,8 +22,15 @@ const Eigen::Vector3d kUp_B(0.0, 0.0, 1.0);
 
 Mind::Mind(const Subject& subject, const TaskPlan& plan, const MindParams& params, const LeapVolume& volume,
            const Eigen::Vector3d& palm_E, HandMotion& hand, Vision& vision, Touch& touch, DecisionLog& log)
-    : subject_(subject), plan_(plan), params_(params), volume_(volume), palm_E_(palm_E), hand_(hand),
-      vision_(vision), touch_(touch), log_(log) {}
+    : subject_(subject),
+      plan_(plan),
+      params_(params),
+      volume_(volume),
+      palm_E_(palm_E),
+      hand_(hand),
+      vision_(vision),
+      touch_(touch),
+      log_(log) {}
 
 double Mind::speed_factor() const {
   double f = 1.0;
@@ -50,14 +57,17 @@ void Mind::step(double t) {
   }
   if (phase_ == Phase::Start) {
     Eigen::Vector3d shown;
-    if (plan_.have_target_guess) target_belief_ = plan_.target_guess_B;
-    else if (vision_.initial_target(shown)) target_belief_ = shown;
+    if (plan_.have_target_guess)
+      target_belief_ = plan_.target_guess_B;
+    else if (vision_.initial_target(shown))
+      target_belief_ = shown;
     // The rendering shows the target's location only roughly.
     const double a = 2.0 * M_PI * std::fmod(static_cast<double>(subject_.seed) * 0.618034, 1.0);
     target_belief_ += subject_.prior_error_m * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
     initial_target_z_ = target_belief_.z();
-    log_.add(t, "plan", "target believed at " + vec(target_belief_) + ", " + std::to_string(plan_.route_B.size()) +
-                            " route points");
+    log_.add(
+        t, "plan",
+        "target believed at " + vec(target_belief_) + ", " + std::to_string(plan_.route_B.size()) + " route points");
     phase_ = Phase::Reach;
     engage(t, seen);
     return;
@@ -193,8 +203,7 @@ void Mind::evaluate_movement(double t, const SeenState& seen) {
 void Mind::watch_motion(double t, const SeenState& seen) {
   const bool watching = mode_ == Mode::Moving || mode_ == Mode::Watching;
   if (!watching || phase_ != Phase::Reach || intended_B_.norm() < 1e-6) return;
-  const Eigen::Vector3d commanded_B =
-      R_B_E0_ * R_L_H0_.transpose() * (hand_.planned_L(seen.shown_t_s) - move_start_L_);
+  const Eigen::Vector3d commanded_B = R_B_E0_ * R_L_H0_.transpose() * (hand_.planned_L(seen.shown_t_s) - move_start_L_);
   const double lag = (commanded_B - (palm_B(seen) - start_palm_B_)).dot(intended_B_.normalized());
   // A person who has just felt a strong buzz looks for it: half the lag is enough to tell.
   if (lag > params_.blocked_lag_m * (strong_felt_ ? 0.5 : 1.0)) {
@@ -204,8 +213,8 @@ void Mind::watch_motion(double t, const SeenState& seen) {
       if (strong_felt_) react_hard(t, seen);  // felt it already: now it is clear the thing does not give
     } else if (t >= blocked_since_ + subject_.visual_reaction_s) {
       ++stalls_;
-      back_off(t, seen, -intended_B_.normalized(), "blocked (seen): the robot hand is " + num(lag * 100.0) +
-                                                       " cm behind the movement");
+      back_off(t, seen, -intended_B_.normalized(),
+               "blocked (seen): the robot hand is " + num(lag * 100.0) + " cm behind the movement");
     }
   } else {
     blocked_seen_ = false;
@@ -218,8 +227,8 @@ void Mind::on_picture(double t, const SeenState& seen) {
     target_belief_ += 0.3 * (seen.target_B - target_belief_);
   const bool seen_contact = seen.hand_contacts_in_view > 0;
   if (seen_contact != contact_seen_)
-    log_.add(t, seen_contact ? "see_contact" : "see_clear", "the camera shows the robot hand " +
-                                                                std::string(seen_contact ? "touching" : "free"));
+    log_.add(t, seen_contact ? "see_contact" : "see_clear",
+             "the camera shows the robot hand " + std::string(seen_contact ? "touching" : "free"));
   contact_seen_ = seen_contact;
 }
 
@@ -252,7 +261,8 @@ void Mind::on_touch(double t, const TouchPercept& p, const SeenState& seen) {
     return;
   }
   strong_felt_ = strong_felt_ || strong;
-  if (onset) log_.add(t, "feel_soft", "forearm " + num(p.intensity) + ", the robot hand still moves: pushing on, slower");
+  if (onset)
+    log_.add(t, "feel_soft", "forearm " + num(p.intensity) + ", the robot hand still moves: pushing on, slower");
 }
 
 void Mind::back_off(double t, const SeenState& seen, const Eigen::Vector3d& away_B, const std::string& why) {

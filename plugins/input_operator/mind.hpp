@@ -38,25 +38,25 @@ struct TaskPlan {
   bool have_target_guess = false;        // else the rendering's (the first view's) target
   Eigen::Vector3d target_guess_B = Eigen::Vector3d::Zero();
   Eigen::Vector3d grasp_offset_B = Eigen::Vector3d::Zero();  // grasp centre relative to the ball
-  double approach_height_m = 0.0;  // the pre-grasp point above the grasp point
+  double approach_height_m = 0.0;                            // the pre-grasp point above the grasp point
   double lift_m = 0.15;
   double g_open = 0.1, g_closed = 0.8 * M_PI;
   int max_grasp_attempts = 2;
 };
 
 struct MindParams {
-  double max_step_m = 0.08;          // longest sub-movement of the robot hand
+  double max_step_m = 0.08;  // longest sub-movement of the robot hand
   double waypoint_tolerance_m = 0.025;
   double grasp_tolerance_m = 0.012;
-  double stall_progress = 0.35;      // seen progress below this share of a movement: stuck
-  double strong_level = 0.45;        // forearm intensity felt as a strong contact
-  double blocked_lag_m = 0.02;       // the robot hand this far behind the hand's movement is blocked
-  double grasp_feel_m = 0.03;        // a forearm contact this near the grasp point is the ball
-  double visual_confirm_s = 0.6;     // dwell before closing on sight alone
-  double backoff_m = 0.03;           // plus caution x the same
+  double stall_progress = 0.35;   // seen progress below this share of a movement: stuck
+  double strong_level = 0.45;     // forearm intensity felt as a strong contact
+  double blocked_lag_m = 0.02;    // the robot hand this far behind the hand's movement is blocked
+  double grasp_feel_m = 0.03;     // a forearm contact this near the grasp point is the ball
+  double visual_confirm_s = 0.6;  // dwell before closing on sight alone
+  double backoff_m = 0.03;        // plus caution x the same
   double raise_m = 0.03;
   double reroute_raise_m = 0.03, reroute_cap_m = 0.09;
-  double turn_rad = 0.26;            // one re-orientation of the hand (about the vertical)
+  double turn_rad = 0.26;  // one re-orientation of the hand (about the vertical)
 };
 
 class Mind {

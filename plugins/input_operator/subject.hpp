@@ -35,8 +35,8 @@ struct Population {
 
 struct Subject {
   uint64_t seed = 0;
-  double touch_reaction_s = 0, visual_delay_s = 0, visual_reaction_s = 0, peak_speed_m_s = 0, caution = 0,
-         tremor_m = 0, tremor_hz = 0, detection_threshold = 0, prior_error_m = 0;
+  double touch_reaction_s = 0, visual_delay_s = 0, visual_reaction_s = 0, peak_speed_m_s = 0, caution = 0, tremor_m = 0,
+         tremor_hz = 0, detection_threshold = 0, prior_error_m = 0;
   std::string describe() const;  // one line for the decision log
 };
 

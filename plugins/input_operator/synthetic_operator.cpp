@@ -22,52 +22,72 @@ using haptel::sdk::ConfigError;
 namespace op = haptel::op;
 
 constexpr haptel_param_spec kParams[] = {
-    {"subject_seed", HAPTEL_PARAM_INT, "", "1", "draws the person (subject.hpp): the same seed is the same person in every condition"},
+    {"subject_seed", HAPTEL_PARAM_INT, "", "1",
+     "draws the person (subject.hpp): the same seed is the same person in every condition"},
     // The population each person is drawn from: mean, SD, lowest, highest of a clipped normal.
     {"population_touch_reaction_s", HAPTEL_PARAM_NUMBER_LIST, "s", "0.21,0.035,0.15,0.30",
      "reaction to a vibrotactile cue: simple RT 150-200 ms, longer when naming 1 of 8 motors (Hick-Hyman)"},
     {"population_visual_delay_s", HAPTEL_PARAM_NUMBER_LIST, "s", "0.15,0.025,0.10,0.20",
      "camera-to-screen latency of a video pipeline: 100-200 ms"},
-    {"population_visual_reaction_s", HAPTEL_PARAM_NUMBER_LIST, "s", "0.22,0.025,0.18,0.30", "simple visual reaction time: 200-250 ms"},
+    {"population_visual_reaction_s", HAPTEL_PARAM_NUMBER_LIST, "s", "0.22,0.025,0.18,0.30",
+     "simple visual reaction time: 200-250 ms"},
     {"population_peak_speed_m_s", HAPTEL_PARAM_NUMBER_LIST, "m/s", "0.07,0.015,0.04,0.12",
-     "peak hand speed of a sub-movement among obstacles (ours: careful; the paper's trials took 105 +- 60 s; 15-30 % spread)"},
-    {"population_caution", HAPTEL_PARAM_NUMBER_LIST, "", "0.5,0.15,0.1,0.9", "how far a contact makes the person back off and slow (ours)"},
-    {"population_tremor_m", HAPTEL_PARAM_NUMBER_LIST, "m", "0.0006,0.0002,0.0002,0.0012", "physiological tremor amplitude, 8-12 Hz: sub-millimetre"},
+     "peak hand speed of a sub-movement among obstacles (ours: careful; the paper's trials took 105 +- 60 s; 15-30 % "
+     "spread)"},
+    {"population_caution", HAPTEL_PARAM_NUMBER_LIST, "", "0.5,0.15,0.1,0.9",
+     "how far a contact makes the person back off and slow (ours)"},
+    {"population_tremor_m", HAPTEL_PARAM_NUMBER_LIST, "m", "0.0006,0.0002,0.0002,0.0012",
+     "physiological tremor amplitude, 8-12 Hz: sub-millimetre"},
     {"population_detection_threshold", HAPTEL_PARAM_NUMBER_LIST, "", "0.06,0.02,0.02,0.12",
      "lowest motor intensity felt on the arm, of full scale: a few to ~10 % for eccentric-mass motors"},
     {"population_prior_error_m", HAPTEL_PARAM_NUMBER_LIST, "m", "0.02,0.008,0.005,0.04",
      "how far off the person's idea of the target's location is from the rendering (ours)"},
     {"route_B", HAPTEL_PARAM_STRING, "m", "",
-     "the route past the obstacles the participant had in mind before the trial: palm waypoints x,y,z;x,y,z in B (ours, per scene)"},
+     "the route past the obstacles the participant had in mind before the trial: palm waypoints x,y,z;x,y,z in B "
+     "(ours, per scene)"},
     {"target_guess_B", HAPTEL_PARAM_STRING, "m", "",
-     "where the participant believes the ball is, x,y,z in B; empty: the rendering's (paper Fig. 8b), with the subject's prior error"},
-    {"grasp_offset_B", HAPTEL_PARAM_NUMBER_LIST, "m", "0,0,0", "where the grasp centre goes relative to the believed ball (ours)"},
+     "where the participant believes the ball is, x,y,z in B; empty: the rendering's (paper Fig. 8b), with the "
+     "subject's prior error"},
+    {"grasp_offset_B", HAPTEL_PARAM_NUMBER_LIST, "m", "0,0,0",
+     "where the grasp centre goes relative to the believed ball (ours)"},
     {"approach_height_m", HAPTEL_PARAM_NUMBER, "m", "0",
-     "pre-grasp point above the grasp point; 0: the last leg of the route goes straight to the ball, pushing what is in the way (ours)"},
-    {"lift_m", HAPTEL_PARAM_NUMBER, "m", "0.15", "how far the ball is lifted (paper: lifted from the table; success needs 5 cm)"},
+     "pre-grasp point above the grasp point; 0: the last leg of the route goes straight to the ball, pushing what is "
+     "in the way (ours)"},
+    {"lift_m", HAPTEL_PARAM_NUMBER, "m", "0.15",
+     "how far the ball is lifted (paper: lifted from the table; success needs 5 cm)"},
     {"g_open_rad", HAPTEL_PARAM_NUMBER, "rad", "0.1", "grasp angle of the open hand, Eq. 1"},
     {"g_closed_rad", HAPTEL_PARAM_NUMBER, "rad", "2.513", "grasp angle of the closed hand, Eq. 1 (0.8 pi)"},
     {"grasp_centre_E", HAPTEL_PARAM_NUMBER_LIST, "m", "0.06,0,0.14",
-     "where the ball sits in the closing SoftHand, in E: the point the person steers onto the ball (ours: the default trial's successful grasp)"},
-    {"start_L", HAPTEL_PARAM_NUMBER_LIST, "m", "0,0,0.25", "the hand's start above the tracker, L (ours: low in its comfortable volume)"},
-    {"leap_centre_L", HAPTEL_PARAM_NUMBER_LIST, "m", "0,0,0.30", "centre of the tracker's comfortable volume (Leap: 0.2-0.5 m above the device)"},
-    {"leap_half_size_m", HAPTEL_PARAM_NUMBER, "m", "0.15", "half the side of that volume (~0.3 m box): strokes end at its wall, then re-clutch"},
-    {"discrimination", HAPTEL_PARAM_NUMBER, "", "0.92", "share of felt motors named right (paper Sec. IV-B: 92 %); the rest spread evenly"},
+     "where the ball sits in the closing SoftHand, in E: the point the person steers onto the ball (ours: the default "
+     "trial's successful grasp)"},
+    {"start_L", HAPTEL_PARAM_NUMBER_LIST, "m", "0,0,0.25",
+     "the hand's start above the tracker, L (ours: low in its comfortable volume)"},
+    {"leap_centre_L", HAPTEL_PARAM_NUMBER_LIST, "m", "0,0,0.30",
+     "centre of the tracker's comfortable volume (Leap: 0.2-0.5 m above the device)"},
+    {"leap_half_size_m", HAPTEL_PARAM_NUMBER, "m", "0.15",
+     "half the side of that volume (~0.3 m box): strokes end at its wall, then re-clutch"},
+    {"discrimination", HAPTEL_PARAM_NUMBER, "", "0.92",
+     "share of felt motors named right (paper Sec. IV-B: 92 %); the rest spread evenly"},
     {"confusion", HAPTEL_PARAM_NUMBER_LIST, "", "",
-     "8x8 confusion matrix, row-major (rows: motor that vibrated, forearm 1-4 then upper arm 1-4; columns: motor named), e.g. from `haptel haptics discrimination`; overrides discrimination"},
-    {"motor_directions_E", HAPTEL_PARAM_STRING, "", "+x,-x,+y,-y", "the direction of E each motor stands for as worn (haptic_map's *_motors)"},
+     "8x8 confusion matrix, row-major (rows: motor that vibrated, forearm 1-4 then upper arm 1-4; columns: motor "
+     "named), e.g. from `haptel haptics discrimination`; overrides discrimination"},
+    {"motor_directions_E", HAPTEL_PARAM_STRING, "", "+x,-x,+y,-y",
+     "the direction of E each motor stands for as worn (haptic_map's *_motors)"},
     {"vision_noise_m", HAPTEL_PARAM_NUMBER, "m", "0.005", "error of positions read off the screen (ours: a few mm)"},
     {"camera_rate_hz", HAPTEL_PARAM_NUMBER, "Hz", "30", "the wrist camera's frame rate (ours: a USB camera's 30 Hz)"},
-    {"camera_fov_deg", HAPTEL_PARAM_NUMBER, "deg", "70", "the camera's field of view (backends/bullet wrist camera: 70)"},
+    {"camera_fov_deg", HAPTEL_PARAM_NUMBER, "deg", "70",
+     "the camera's field of view (backends/bullet wrist camera: 70)"},
     {"camera_E", HAPTEL_PARAM_NUMBER_LIST, "m", "-0.06,0,-0.06",
      "the camera's position in E; it looks along +z_E, the hand in front (paper Fig. 8a: behind the hand)"},
     {"camera_pitch_deg", HAPTEL_PARAM_NUMBER, "deg", "35",
      "the camera looks this far down from the tool axis, towards the palm side (backends/bullet wrist camera: 36)"},
-    {"grasp_feel_m", HAPTEL_PARAM_NUMBER, "m", "0.03", "a forearm contact felt this near the believed ball is the ball: close (ours)"},
+    {"grasp_feel_m", HAPTEL_PARAM_NUMBER, "m", "0.03",
+     "a forearm contact felt this near the believed ball is the ball: close (ours)"},
     {"max_step_m", HAPTEL_PARAM_NUMBER, "m", "0.08", "longest sub-movement of the robot hand (ours)"},
     {"strong_level", HAPTEL_PARAM_NUMBER, "", "0.45",
      "forearm intensity felt as strong: with the robot hand seen stopped, a hard obstacle (ours)"},
-    {"blocked_lag_m", HAPTEL_PARAM_NUMBER, "m", "0.02", "the robot hand seen this far behind the hand's movement is blocked (ours)"},
+    {"blocked_lag_m", HAPTEL_PARAM_NUMBER, "m", "0.02",
+     "the robot hand seen this far behind the hand's movement is blocked (ours)"},
     {"visual_confirm_s", HAPTEL_PARAM_NUMBER, "s", "0.6", "dwell before closing the hand on sight alone (ours)"},
 };
 
@@ -80,7 +100,8 @@ Eigen::Vector3d vec3(const haptel::sdk::Params& p, const char* key) {
 op::Trait trait(const haptel::sdk::Params& p, const char* key) {
   const auto v = p.numbers(key);
   if (v.size() != 4 || !(v[1] >= 0) || !(v[2] <= v[0] && v[0] <= v[3]))
-    throw ConfigError(std::string(key) + ": expected mean,sd,lowest,highest with sd >= 0 and lowest <= mean <= highest, got '" +
+    throw ConfigError(std::string(key) +
+                      ": expected mean,sd,lowest,highest with sd >= 0 and lowest <= mean <= highest, got '" +
                       p.string(key) + "'");
   return {v[0], v[1], v[2], v[3]};
 }
@@ -135,7 +156,8 @@ op::Confusion confusion_from(const haptel::sdk::Params& p) {
     return op::paper_confusion(correct);
   }
   const auto v = p.numbers("confusion");
-  if (v.size() != 64) throw ConfigError("confusion: expected 64 numbers (8x8, row-major), got " + std::to_string(v.size()));
+  if (v.size() != 64)
+    throw ConfigError("confusion: expected 64 numbers (8x8, row-major), got " + std::to_string(v.size()));
   op::Confusion c{};
   for (std::size_t i = 0; i < 64; ++i) {
     if (!(v[i] >= 0.0)) throw ConfigError("confusion: entries must be >= 0");
@@ -171,10 +193,12 @@ class SyntheticOperator final : public haptel::sdk::InputDevice {
     volume_.centre_L = vec3(p, "leap_centre_L");
     volume_.half_size_m = p.number("leap_half_size_m");
     const Eigen::Vector3d start_L = vec3(p, "start_L");
-    if (!volume_.contains(start_L)) throw ConfigError("start_L: outside the tracker's volume (leap_centre_L +- leap_half_size_m)");
+    if (!volume_.contains(start_L))
+      throw ConfigError("start_L: outside the tracker's volume (leap_centre_L +- leap_half_size_m)");
     op::CameraModel camera;
     camera.T_E_C.translation() = vec3(p, "camera_E");
-    camera.T_E_C.linear() = Eigen::AngleAxisd(p.number("camera_pitch_deg") * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    camera.T_E_C.linear() =
+        Eigen::AngleAxisd(p.number("camera_pitch_deg") * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
     camera.fov_deg = p.number("camera_fov_deg");
     camera.rate_hz = p.number("camera_rate_hz");
     camera.palm_E = vec3(p, "grasp_centre_E");

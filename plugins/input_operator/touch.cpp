@@ -33,9 +33,12 @@ int Touch::perceived_motor(int true_motor) {
 
 void Touch::feel(const haptel_haptic_frame& frame) {
   int site;
-  if (std::strncmp(frame.site, "forearm", sizeof frame.site) == 0) site = kForearm;
-  else if (std::strncmp(frame.site, "upper_arm", sizeof frame.site) == 0) site = kUpperArm;
-  else return;  // a band the operator does not wear
+  if (std::strncmp(frame.site, "forearm", sizeof frame.site) == 0)
+    site = kForearm;
+  else if (std::strncmp(frame.site, "upper_arm", sizeof frame.site) == 0)
+    site = kUpperArm;
+  else
+    return;  // a band the operator does not wear
   const double t = static_cast<double>(frame.t_ns) * 1e-9;
   std::array<TouchPercept, 2> by_site;
   for (int s = 0; s < 2; ++s) {
@@ -56,7 +59,8 @@ void Touch::feel(const haptel_haptic_frame& frame) {
   }
   for (int s = 0; s < 2; ++s) {
     TouchPercept& p = by_site[static_cast<std::size_t>(s)];
-    if (p.felt && sum[static_cast<std::size_t>(s)].norm() > 1e-9) p.push_E = sum[static_cast<std::size_t>(s)].normalized();
+    if (p.felt && sum[static_cast<std::size_t>(s)].norm() > 1e-9)
+      p.push_E = sum[static_cast<std::size_t>(s)].normalized();
     // The frame's own band always reports (felt or quiet); the other one only if a motor was misplaced there.
     if (s == site || p.felt) due_.push_back(p);
   }

@@ -20,11 +20,11 @@ using Confusion = std::array<std::array<double, 8>, 8>;
 Confusion paper_confusion(double correct = 0.92);  // the rest spread evenly over the other seven
 
 struct TouchPercept {
-  double t_s = 0;           // when it reaches the decisions (frame time + reaction time)
-  double frame_t_s = 0;     // when the frame was sent
-  int site = kForearm;      // the band the person believes vibrated
-  bool felt = false;        // some motor of this band felt
-  double intensity = 0;     // the strongest felt motor, of full scale
+  double t_s = 0;                                    // when it reaches the decisions (frame time + reaction time)
+  double frame_t_s = 0;                              // when the frame was sent
+  int site = kForearm;                               // the band the person believes vibrated
+  bool felt = false;                                 // some motor of this band felt
+  double intensity = 0;                              // the strongest felt motor, of full scale
   Eigen::Vector2d push_E = Eigen::Vector2d::Zero();  // felt direction in the robot hand's x-y, unit or zero
 };
 

@@ -25,8 +25,8 @@ struct CameraModel {
 
 struct SeenState {
   bool valid = false;
-  double shown_t_s = 0;       // time of the robot state in the picture
-  double seen_t_s = 0;        // when the picture reached the person
+  double shown_t_s = 0;                                     // time of the robot state in the picture
+  double seen_t_s = 0;                                      // when the picture reached the person
   Eigen::Isometry3d T_B_E = Eigen::Isometry3d::Identity();  // as read off the screen (noisy)
   bool robot_stopped = false;
   bool target_in_view = false;

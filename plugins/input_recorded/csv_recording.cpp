@@ -24,9 +24,9 @@ namespace haptel::recorded {
 namespace {
 
 enum Col { T, X, Y, Z, QX, QY, QZ, QW, GH, HI_X, HI_Y, HI_Z, HD_X, HD_Y, HD_Z, TRACKING, CLUTCH, kNumCols };
-constexpr std::array<const char*, kNumCols> kNames = {"t_s",    "x_m",    "y_m",    "z_m",  "qx",   "qy",
-                                                      "qz",     "qw",     "g_h_rad", "hi34_x", "hi34_y", "hi34_z",
-                                                      "hd_x",   "hd_y",   "hd_z",   "tracking", "clutch"};
+constexpr std::array<const char*, kNumCols> kNames = {"t_s",  "x_m",  "y_m",     "z_m",      "qx",     "qy",
+                                                      "qz",   "qw",   "g_h_rad", "hi34_x",   "hi34_y", "hi34_z",
+                                                      "hd_x", "hd_y", "hd_z",    "tracking", "clutch"};
 constexpr const char* kExpectedHeader =
     "t_s,x_m,y_m,z_m,qx,qy,qz,qw,g_h_rad,tracking,clutch (or hi34_x,hi34_y,hi34_z,hd_x,hd_y,hd_z instead of g_h_rad)";
 
@@ -117,16 +117,18 @@ class CsvReader {
     if (index_[GH] >= 0 && has_vectors)
       fail(line_no_, 0, "give either g_h_rad or the direction columns hi34_*/hd_*, not both");
     if (index_[GH] < 0) {
-      if (!has_vectors) fail(line_no_, 0, "missing column 'g_h_rad' (or hi34_x..hd_z); expected the header " +
-                                              std::string(kExpectedHeader));
+      if (!has_vectors)
+        fail(line_no_, 0,
+             "missing column 'g_h_rad' (or hi34_x..hd_z); expected the header " + std::string(kExpectedHeader));
       for (int c : {HI_X, HI_Y, HI_Z, HD_X, HD_Y, HD_Z}) require_column(c);
     }
   }
 
   void require_column(int c) const {
     if (index_[static_cast<std::size_t>(c)] < 0)
-      fail(line_no_, 0, std::string("missing column '") + kNames[static_cast<std::size_t>(c)] +
-                            "'; expected the header " + kExpectedHeader);
+      fail(line_no_, 0,
+           std::string("missing column '") + kNames[static_cast<std::size_t>(c)] + "'; expected the header " +
+               kExpectedHeader);
   }
 
   double number(const std::vector<Field>& row, int c) const {
@@ -224,7 +226,8 @@ class CsvReader {
 
 Recording load_csv(const std::string& path, const LoadOptions& options) {
   if (options.clutch == ClutchFrom::Pinch)
-    throw RecordingError(path + ": clutch_source 'pinch' needs Leap frames; a CSV has no pinch strength (use column or always)");
+    throw RecordingError(
+        path + ": clutch_source 'pinch' needs Leap frames; a CSV has no pinch strength (use column or always)");
   return CsvReader(path, options).read();
 }
 

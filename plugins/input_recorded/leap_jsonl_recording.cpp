@@ -14,7 +14,8 @@ namespace haptel::recorded {
 
 Recording load_leap_jsonl(const std::string& path, const LoadOptions& options) {
   if (options.clutch == ClutchFrom::Column)
-    throw RecordingError(path + ": clutch_source 'column' needs a CSV; Leap frames carry no clutch (use pinch or always)");
+    throw RecordingError(path +
+                         ": clutch_source 'column' needs a CSV; Leap frames carry no clutch (use pinch or always)");
   std::ifstream in(path);
   if (!in) throw RecordingError(path + ": cannot open: " + std::strerror(errno));
   leap::ReadingRules rules = options.leap;
@@ -49,9 +50,9 @@ Recording load_leap_jsonl(const std::string& path, const LoadOptions& options) {
     if (msg.kind != leap::MessageKind::Frame) continue;
     const int64_t ts = msg.frame.timestamp_us;
     if (first_us && ts <= previous_us)
-      throw RecordingError(where(0) + "field 'timestamp': " + std::to_string(ts) + " us is not after the previous frame's " +
-                           std::to_string(previous_us) + " us (line " + std::to_string(previous_line) +
-                           "); timestamps must increase strictly");
+      throw RecordingError(where(0) + "field 'timestamp': " + std::to_string(ts) +
+                           " us is not after the previous frame's " + std::to_string(previous_us) + " us (line " +
+                           std::to_string(previous_line) + "); timestamps must increase strictly");
     if (!first_us) first_us = ts;
     previous_us = ts;
     previous_line = line_no;
@@ -77,8 +78,9 @@ Recording load_leap_jsonl(const std::string& path, const LoadOptions& options) {
   }
   if (rec.samples.empty()) throw RecordingError(path + ": no Leap frames (objects with \"hands\") in the file");
   if (!first_tracked)
-    throw RecordingError(path + ": no frame has a tracked hand matching the rules (hand side, min_confidence); "
-                                "nothing to play");
+    throw RecordingError(path +
+                         ": no frame has a tracked hand matching the rules (hand side, min_confidence); "
+                         "nothing to play");
   // Frames before the first tracked one take its pose (they stay untracked).
   for (std::size_t i = 0; i < *first_tracked; ++i) {
     rec.samples[i].p_L_m = rec.samples[*first_tracked].p_L_m;

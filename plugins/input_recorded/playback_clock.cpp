@@ -25,14 +25,16 @@ PlaybackClock::PlaybackClock(double rec_begin_s, double rec_end_s, const Playbac
     throw std::invalid_argument("start_offset_s: expected a number >= 0, got " + fmt(opt_.start_offset_s));
   if (begin_s_ > end_s_)
     throw std::invalid_argument("start_offset_s: " + fmt(opt_.start_offset_s) +
-                                " s is past the end of the recording (" + fmt(rec_end_s - rec_begin_s) +
-                                " s long)");
+                                " s is past the end of the recording (" + fmt(rec_end_s - rec_begin_s) + " s long)");
   const double span = end_s_ - begin_s_;  // recording seconds to play
   const double T = opt_.soft_start_s, v = opt_.speed;
   double play_s;  // runtime seconds from the end of the hold to the end of the recording
-  if (T == 0.0) play_s = span / v;
-  else if (span >= v * T / 2.0) play_s = span / v + T / 2.0;
-  else play_s = std::sqrt(2.0 * T * span / v);  // the recording ends while still easing in
+  if (T == 0.0)
+    play_s = span / v;
+  else if (span >= v * T / 2.0)
+    play_s = span / v + T / 2.0;
+  else
+    play_s = std::sqrt(2.0 * T * span / v);  // the recording ends while still easing in
   pass_s_ = T + play_s;
 }
 

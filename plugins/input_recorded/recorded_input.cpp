@@ -66,11 +66,16 @@ class RecordedInput final : public haptel::sdk::InputDevice {
       throw ConfigError(std::string("hand: ") + e.what());
     }
     const std::string clutch = p.string("clutch_source");
-    if (clutch == "auto") load.clutch = format == rec::RecordingFormat::Csv ? rec::ClutchFrom::Column : rec::ClutchFrom::Always;
-    else if (clutch == "column") load.clutch = rec::ClutchFrom::Column;
-    else if (clutch == "pinch") load.clutch = rec::ClutchFrom::Pinch;
-    else if (clutch == "always") load.clutch = rec::ClutchFrom::Always;
-    else throw ConfigError("clutch_source: expected auto, column, pinch or always, got '" + clutch + "'");
+    if (clutch == "auto")
+      load.clutch = format == rec::RecordingFormat::Csv ? rec::ClutchFrom::Column : rec::ClutchFrom::Always;
+    else if (clutch == "column")
+      load.clutch = rec::ClutchFrom::Column;
+    else if (clutch == "pinch")
+      load.clutch = rec::ClutchFrom::Pinch;
+    else if (clutch == "always")
+      load.clutch = rec::ClutchFrom::Always;
+    else
+      throw ConfigError("clutch_source: expected auto, column, pinch or always, got '" + clutch + "'");
 
     try {
       recording_ = rec::load_recording(path, format, load);
@@ -91,10 +96,11 @@ class RecordedInput final : public haptel::sdk::InputDevice {
     // Looping without a hold would jump back to the first pose with the clutch engaged on both sides
     // of the wrap, and Eq. 5 would carry that jump to the robot.
     if (play.loop && play.soft_start_s == 0.0) {
-      const bool clutched_at_start = rec::sample_recording(recording_.samples, recording_.samples.front().t_s +
-                                                                                   play.start_offset_s).clutch;
+      const bool clutched_at_start =
+          rec::sample_recording(recording_.samples, recording_.samples.front().t_s + play.start_offset_s).clutch;
       if (clutched_at_start && recording_.samples.back().clutch)
-        throw ConfigError("loop: '" + path + "' is clutched at both its start and its end, so each wrap would jump "
+        throw ConfigError("loop: '" + path +
+                          "' is clutched at both its start and its end, so each wrap would jump "
                           "the robot; set soft_start_s > 0 (a released hold before every pass) or release the clutch "
                           "at the end of the recording");
     }

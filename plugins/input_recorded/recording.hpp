@@ -19,10 +19,10 @@ struct RecordingError : std::runtime_error {
 };
 
 struct RecordedSample {
-  double t_s = 0.0;                                            // recording clock, seconds
-  Eigen::Vector3d p_L_m = Eigen::Vector3d::Zero();             // palm centre in L, metres
-  Eigen::Quaterniond q_L_H = Eigen::Quaterniond::Identity();   // orientation of H in L, unit
-  double g_h = 0.0;                                            // rad (Eq. 1)
+  double t_s = 0.0;                                           // recording clock, seconds
+  Eigen::Vector3d p_L_m = Eigen::Vector3d::Zero();            // palm centre in L, metres
+  Eigen::Quaterniond q_L_H = Eigen::Quaterniond::Identity();  // orientation of H in L, unit
+  double g_h = 0.0;                                           // rad (Eq. 1)
   bool tracking = false;
   bool clutch = false;
 };

@@ -36,8 +36,10 @@ TEST(BenchCli, ShardProcessesMergeToTheSingleRun) {
   fs::remove_all(base);
   const std::string common = " --n 6 --seed 3 --estimator momentum_observer --quiet";
   ASSERT_EQ(haptel("bench contacts" + common + " --out '" + (base / "all").string() + "'").code, 0);
-  ASSERT_EQ(haptel("bench contacts" + common + " --shard 1/2 --threads 1 --out '" + (base / "a").string() + "'").code, 0);
-  ASSERT_EQ(haptel("bench contacts" + common + " --shard 2/2 --threads 1 --out '" + (base / "b").string() + "'").code, 0);
+  ASSERT_EQ(haptel("bench contacts" + common + " --shard 1/2 --threads 1 --out '" + (base / "a").string() + "'").code,
+            0);
+  ASSERT_EQ(haptel("bench contacts" + common + " --shard 2/2 --threads 1 --out '" + (base / "b").string() + "'").code,
+            0);
   const CliRun m = haptel("bench merge '" + (base / "b").string() + "' '" + (base / "a").string() + "' --out '" +
                           (base / "merged").string() + "' --quiet");
   ASSERT_EQ(m.code, 0) << m.out;
@@ -45,7 +47,8 @@ TEST(BenchCli, ShardProcessesMergeToTheSingleRun) {
   EXPECT_EQ(single["episodes"], 6);
   EXPECT_EQ(single["seed"], 3);
   EXPECT_TRUE(single["estimators"].contains("momentum_observer"));
-  EXPECT_NE(single["machine"].get<std::string>().find("logical cores"), std::string::npos) << "wall_s's machine is noted";
+  EXPECT_NE(single["machine"].get<std::string>().find("logical cores"), std::string::npos)
+      << "wall_s's machine is noted";
   EXPECT_EQ(metrics(base / "merged"), single) << "the shards ran here too: the same machine";
   // Merging a shard with itself is refused, naming the episode.
   const CliRun twice = haptel("bench merge '" + (base / "a").string() + "' '" + (base / "a").string() + "' --out '" +

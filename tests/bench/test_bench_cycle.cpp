@@ -44,7 +44,8 @@ TEST(BenchCycle, ShortRunIsAValidClosedLoopAndPrintsTheKeys) {
   EXPECT_NE(text.str().find("median_us"), std::string::npos);
   // The machine the figures were measured on, in both forms.
   const std::string machine = haptel::log::machine_text(haptel::log::this_machine());
-  EXPECT_NE(machine.find(std::to_string(std::thread::hardware_concurrency()) + " logical cores"), std::string::npos) << machine;
+  EXPECT_NE(machine.find(std::to_string(std::thread::hardware_concurrency()) + " logical cores"), std::string::npos)
+      << machine;
   EXPECT_NE(json.str().find("\"machine\": \"" + machine + "\""), std::string::npos) << json.str();
   EXPECT_NE(text.str().find("machine: " + machine), std::string::npos) << text.str();
 }

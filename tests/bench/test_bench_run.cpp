@@ -48,7 +48,8 @@ haptel::model::RobotModel make_model() {
 // The planner on the UR5 and the default table, with the default settings.
 struct PlannerSetup {
   haptel::model::RobotModel model = make_model();
-  std::vector<haptel::truth::RobotShape> shapes = haptel::truth::robot_shapes_from_urdf(HAPTEL_UR5_URDF, model.link_names());
+  std::vector<haptel::truth::RobotShape> shapes =
+      haptel::truth::robot_shapes_from_urdf(HAPTEL_UR5_URDF, model.link_names());
   haptel::truth::SceneShape table = haptel::truth::scene_shapes_from_file("").front();
   PlannerSettings settings;
   EpisodePlanner planner{model, shapes, table, settings};
@@ -258,12 +259,27 @@ TEST(ContactBench, SmallRunCountsAddUp) {
   std::ifstream in(dir / "metrics.json");
   std::stringstream ss;
   ss << in.rdbuf();
-  for (const char* key : {"\"episodes\"", "\"seed\"", "\"wall_s\"", "\"static_paper_literal\"", "\"static\"",
-                          "\"momentum_observer\"", "\"channel_accuracy\"", "\"precision_arm\"", "\"recall_arm\"",
-                          "\"precision_hand\"", "\"recall_hand\"", "\"recall_10N\"", "\"false_alarms_per_min\"",
-                          "\"false_alarms_per_min_stops\"", "\"latency_p50_ms\"", "\"latency_p95_ms\"",
-                          "\"isolation_accuracy\"", "\"force_rmse_arm_N\"", "\"force_rmse_hand_N\"",
-                          "\"direction_accuracy\"", "\"confusion\""})
+  for (const char* key : {"\"episodes\"",
+                          "\"seed\"",
+                          "\"wall_s\"",
+                          "\"static_paper_literal\"",
+                          "\"static\"",
+                          "\"momentum_observer\"",
+                          "\"channel_accuracy\"",
+                          "\"precision_arm\"",
+                          "\"recall_arm\"",
+                          "\"precision_hand\"",
+                          "\"recall_hand\"",
+                          "\"recall_10N\"",
+                          "\"false_alarms_per_min\"",
+                          "\"false_alarms_per_min_stops\"",
+                          "\"latency_p50_ms\"",
+                          "\"latency_p95_ms\"",
+                          "\"isolation_accuracy\"",
+                          "\"force_rmse_arm_N\"",
+                          "\"force_rmse_hand_N\"",
+                          "\"direction_accuracy\"",
+                          "\"confusion\""})
     EXPECT_NE(ss.str().find(key), std::string::npos) << key;
   // events.csv: a header and one line per event, three columns per estimator after the event's ten.
   std::ifstream csv(dir / "events.csv");

@@ -191,7 +191,8 @@ TEST(BenchScoring, DirectionCeilingScoresTheTrueForceAgainstTheTrueNormal) {
   truth[7].motor_hand = 3;
   truth[7].motors_force_hand = 1u << 3;
   ScoringSettings s;
-  const EpisodeResult r = score_episode(0, "obstacle", kDt, truth, {std::vector<EstimatorCycle>(12, est(false, false))}, s);
+  const EpisodeResult r =
+      score_episode(0, "obstacle", kDt, truth, {std::vector<EstimatorCycle>(12, est(false, false))}, s);
   EXPECT_EQ(r.direction_ceiling.arm_n, 9);
   EXPECT_EQ(r.direction_ceiling.arm_ok, 7);
   EXPECT_EQ(r.direction_ceiling.hand_n, 1);
@@ -263,8 +264,8 @@ TEST(BenchScoring, HiddenCyclesAndEventsFollowTheEstimatorsThresholds) {
   const EstimatorCounts& c = r.estimators[0];
   ASSERT_EQ(c.outcomes.size(), 4u);
   EXPECT_TRUE(c.isolation_gated);
-  EXPECT_EQ(c.hidden_arm_cycles, 3 + 8);  // A's first three (1.4 N·m is within 1.5), all of B
-  EXPECT_EQ(c.hidden_arm_correct, 0);     // the estimator is off in all of them
+  EXPECT_EQ(c.hidden_arm_cycles, 3 + 8);             // A's first three (1.4 N·m is within 1.5), all of B
+  EXPECT_EQ(c.hidden_arm_correct, 0);                // the estimator is off in all of them
   EXPECT_FLOAT_EQ(c.outcomes[0].visible_ms, 24.0f);  // A: from cycle 13
   EXPECT_FLOAT_EQ(c.outcomes[0].latency_ms, 40.0f);
   EXPECT_FLOAT_EQ(c.outcomes[1].visible_ms, -1.0f);  // B: never

@@ -16,7 +16,8 @@ namespace {
 using CliRun = haptel_test::CommandRun;
 
 CliRun haptel(const std::string& args, bool with_stderr = true) {
-  return haptel_test::run_command(std::string("'") + HAPTEL_BINARY + "' " + args + (with_stderr ? " 2>&1" : " 2>/dev/null"));
+  return haptel_test::run_command(std::string("'") + HAPTEL_BINARY + "' " + args +
+                                  (with_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 TEST(BenchSimCli, BackendModeReportsTheRealTimeFactorAndWhereTheTimeWent) {
@@ -35,7 +36,8 @@ TEST(BenchSimCli, BackendModeReportsTheRealTimeFactorAndWhereTheTimeWent) {
 }
 
 TEST(BenchSimCli, CameraOnRendersTenFramesPerSimulatedSecond) {
-  const CliRun r = haptel("bench sim --scene scenes/validation_fig6.yaml --seconds 1 --camera on --backend-only --json", false);
+  const CliRun r =
+      haptel("bench sim --scene scenes/validation_fig6.yaml --seconds 1 --camera on --backend-only --json", false);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["camera"].get<bool>());
@@ -52,7 +54,8 @@ TEST(BenchSimCli, TheDefaultModeTimesAWholeTrialOfASceneGivenByName) {
   EXPECT_EQ(j["mode"], "runtime");
   EXPECT_GT(j["real_time_factor"].get<double>(), 0.0);
   EXPECT_NEAR(j["simulated_s"].get<double>(), 0.5, 0.01);
-  EXPECT_EQ(j["physics_steps"].get<long long>(), std::llround(j["simulated_s"].get<double>() * 1000)) << "the backend stepped the whole trial at 1 kHz";
+  EXPECT_EQ(j["physics_steps"].get<long long>(), std::llround(j["simulated_s"].get<double>() * 1000))
+      << "the backend stepped the whole trial at 1 kHz";
   EXPECT_GE(j["outside_backend_s"].get<double>(), 0.0);
   EXPECT_NE(j["scene"].get<std::string>().find("scenes/soft_target_b.yaml"), std::string::npos) << j["scene"];
   EXPECT_EQ(haptel("bench sim --scene soft_target_b --backend-only --runtime").code, 2) << "two modes at once";
@@ -79,7 +82,8 @@ TEST(BenchSimCli, RuntimeModeIsOneTrialOfTheLoopedSweepWithContactsAndSplitsTheW
   EXPECT_GE(shutdown, 0.0);
   EXPECT_NEAR(setup + loop + shutdown, wall, 1e-3);
   EXPECT_LT(backend, loop);
-  EXPECT_NEAR(j["runtime_us_per_cycle"].get<double>(), 1e6 * (loop - backend) / 750.0, 0.15) << "JSON seconds carry 4 decimals";
+  EXPECT_NEAR(j["runtime_us_per_cycle"].get<double>(), 1e6 * (loop - backend) / 750.0, 0.15)
+      << "JSON seconds carry 4 decimals";
   EXPECT_NEAR(j["real_time_factor"].get<double>(), 6.0 / wall, 0.01 * 6.0 / wall + 0.01);
   EXPECT_GT(j["steady_real_time_factor"].get<double>(), j["real_time_factor"].get<double>());
 }

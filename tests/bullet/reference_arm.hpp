@@ -41,7 +41,8 @@ class ReferenceArm {
       l.name = link->name;
       if (link->inertial) {
         l.mass = link->inertial->mass;
-        l.com = {link->inertial->origin.position.x, link->inertial->origin.position.y, link->inertial->origin.position.z};
+        l.com = {link->inertial->origin.position.x, link->inertial->origin.position.y,
+                 link->inertial->origin.position.z};
       }
       if (const auto& j = link->parent_joint) {
         const auto& o = j->parent_to_joint_origin_transform;
@@ -76,7 +77,9 @@ class ReferenceArm {
     }
     return T;
   }
-  Eigen::Isometry3d frame(const std::string& name, const Vec6& q) const { return frames(q)[static_cast<std::size_t>(index(name))]; }
+  Eigen::Isometry3d frame(const std::string& name, const Vec6& q) const {
+    return frames(q)[static_cast<std::size_t>(index(name))];
+  }
 
   // Potential energy V(q) = −Σ m_i g·p_i of the chain with the `hand` link replaced by a point mass.
   double potential(const Vec6& q, double hand_mass, const Eigen::Vector3d& hand_cog, const Eigen::Vector3d& g_B) const {
@@ -103,7 +106,8 @@ class ReferenceArm {
     return out;
   }
   // Generalised force of a force f_B at point p_L of `link`: τ_j = f · ∂p/∂q_j.
-  Vec6 generalised_force(const Vec6& q, const std::string& link, const Eigen::Vector3d& p_L, const Eigen::Vector3d& f_B) const {
+  Vec6 generalised_force(const Vec6& q, const std::string& link, const Eigen::Vector3d& p_L,
+                         const Eigen::Vector3d& f_B) const {
     Vec6 out;
     const double h = 1e-6;
     for (int j = 0; j < 6; ++j) {

@@ -28,16 +28,18 @@ struct Shot {
 Shot shoot(const Eigen::Vector3d& cam_B, double seconds, const std::string& dir) {
   fs::create_directories(dir);
   const std::string scene = dir + "/scene.yaml";
-  std::ofstream(scene) << "objects:\n  - {name: ball, shape: sphere, size: [0.04], pose: {xyz: [0.62, -0.10, 0.0401]}, material: ball}\n";
+  std::ofstream(scene) << "objects:\n  - {name: ball, shape: sphere, size: [0.04], pose: {xyz: [0.62, -0.10, 0.0401]}, "
+                          "material: ball}\n";
   Options o;
   o.scene = scene;
   o.out_dir = dir;
-  o.params = {{"camera", "true"},
-              {"camera_link", "base_link"},
-              {"camera_xyz", std::to_string(cam_B.x()) + "," + std::to_string(cam_B.y()) + "," + std::to_string(cam_B.z())},
-              {"camera_rpy", "3.14159265358979,0,0"},
-              {"camera_fov_deg", "60"},
-              {"q0", "0,-1.5708,1.5708,0,1.5708,-1.5708"}};
+  o.params = {
+      {"camera", "true"},
+      {"camera_link", "base_link"},
+      {"camera_xyz", std::to_string(cam_B.x()) + "," + std::to_string(cam_B.y()) + "," + std::to_string(cam_B.z())},
+      {"camera_rpy", "3.14159265358979,0,0"},
+      {"camera_fov_deg", "60"},
+      {"q0", "0,-1.5708,1.5708,0,1.5708,-1.5708"}};
   Shot shot;
   {
     BulletPlugin p(o);

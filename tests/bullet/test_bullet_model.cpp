@@ -58,7 +58,8 @@ TEST(UrdfToSpec, EveryLinkKeepsTheUrdfMassInertiaAxisAndLimits) {
     EXPECT_EQ(body.shapes.size(), link->collision_array.size()) << link->name;
     if (const auto& j = link->parent_joint) {
       EXPECT_EQ(body.joint_name, j->name);
-      EXPECT_LT((body.T_P_J.matrix() - urdf_pose(j->parent_to_joint_origin_transform).matrix()).norm(), 1e-12) << j->name;
+      EXPECT_LT((body.T_P_J.matrix() - urdf_pose(j->parent_to_joint_origin_transform).matrix()).norm(), 1e-12)
+          << j->name;
       if (j->type == urdf::Joint::REVOLUTE) {
         EXPECT_EQ(body.joint, JointKind::Revolute);
         EXPECT_LT((body.axis_J - Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z)).norm(), 1e-12);
@@ -82,7 +83,8 @@ TEST(UrdfToSpec, EveryLinkKeepsTheUrdfMassInertiaAxisAndLimits) {
 TEST(UrdfToSpec, BadUrdfsAreRefusedWithTheFileAndTheReason) {
   EXPECT_THROW(load_urdf("/nonexistent.urdf"), RobotError);
   const std::string path = std::string(::testing::TempDir()) + "bad_mesh.urdf";
-  std::ofstream(path) << R"(<robot name="r"><link name="a"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+  std::ofstream(path)
+      << R"(<robot name="r"><link name="a"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/>
     <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
     <link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <collision><geometry><mesh filename="x.stl"/></geometry></collision></link></robot>)";
@@ -216,7 +218,8 @@ TEST(SpecToMultibody, Ur5LinksCarryTheUrdfMassesAndFramesAtRandomConfigurations)
       if (m > 0) {
         EXPECT_LT((l.com_B - moment / m).norm(), 1e-9);
       }
-      if (all_urdf && l.bodies.size() == 1 && ref.urdf().getLink(sim.spec().bodies[static_cast<std::size_t>(l.bodies[0])].name)) {
+      if (all_urdf && l.bodies.size() == 1 &&
+          ref.urdf().getLink(sim.spec().bodies[static_cast<std::size_t>(l.bodies[0])].name)) {
         // A plain arm link: mass and CoM straight from the URDF through the reference kinematics.
         const auto& name = sim.spec().bodies[static_cast<std::size_t>(l.bodies[0])].name;
         const auto link = ref.urdf().getLink(name);

@@ -21,10 +21,16 @@ const Eigen::Vector3d kHandCog(0.004, -0.003, 0.07);
 // A quiet robot: no noise, no bias, known torque constants, known hand, rigid wrist.
 Options quiet(std::map<std::string, std::string> extra = {}) {
   Options o;
-  o.params = {{"q_noise", "0"},           {"qd_noise", "0"},          {"current_noise", "0"},
-              {"sensor_noise_force", "0"}, {"sensor_noise_torque", "0"}, {"sensor_bias", "0,0,0,0,0,0"},
-              {"k_tau_true", "10,10,10,5,5,5"}, {"hand_mass_true", std::to_string(kHandMass)},
-              {"hand_cog_true", "0.004,-0.003,0.07"}, {"wrist_stiffness", "0"}};
+  o.params = {{"q_noise", "0"},
+              {"qd_noise", "0"},
+              {"current_noise", "0"},
+              {"sensor_noise_force", "0"},
+              {"sensor_noise_torque", "0"},
+              {"sensor_bias", "0,0,0,0,0,0"},
+              {"k_tau_true", "10,10,10,5,5,5"},
+              {"hand_mass_true", std::to_string(kHandMass)},
+              {"hand_cog_true", "0.004,-0.003,0.07"},
+              {"wrist_stiffness", "0"}};
   for (auto& [k, v] : extra) o.params[k] = v;
   return o;
 }
@@ -61,7 +67,8 @@ TEST(BulletPlugin, MotorTorquesAtRestMatchGravityOfAnIndependentModel) {
       for (int j = 0; j < 6; ++j) q[j] = s.q[j];
     }
     const Vec6 g = ref.gravity(q, kHandMass, kHandCog, kGravity);
-    for (int j = 0; j < 6; ++j) EXPECT_NEAR(mean[j], g[j], 0.01 * std::abs(g[j]) + 0.03) << "joint " << j + 1 << " at q0 = " << list(q0);
+    for (int j = 0; j < 6; ++j)
+      EXPECT_NEAR(mean[j], g[j], 0.01 * std::abs(g[j]) + 0.03) << "joint " << j + 1 << " at q0 = " << list(q0);
     EXPECT_LT((q - q0).cwiseAbs().maxCoeff(), 0.01) << "the servo holds the start pose";
   }
 }
@@ -156,7 +163,7 @@ TEST(BulletPlugin, TracksACommandedJointVelocity) {
 
 TEST(BulletPlugin, SensorReadsTheHandWeightInTheSensorFrameInThreeOrientations) {
   const ReferenceArm ref(asset("urdf/ur5.urdf"));
-  const Vec6 poses[] = {kReady,                                                    // palm down
+  const Vec6 poses[] = {kReady,                                                          // palm down
                         (Vec6() << 0, -1.5708, 1.5708, -1.5708, -1.5708, 0).finished(),  // tool axis down
                         (Vec6() << 0.3, -1.2, 1.0, -0.7, 0.9, 2.4).finished()};          // tilted
   for (const Vec6& q0 : poses) {
@@ -214,9 +221,11 @@ forces:
   const Eigen::Vector3d p_B = ref.frame("forearm_link", q) * Eigen::Vector3d(-0.2, 0, 0.02);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(contacts[0].p_B[k], p_B[k], 1e-3);
   // The servo holds the arm against the push: its torques change by −Jᵀf.
-  const Vec6 expected = -ref.generalised_force(q, "forearm_link", Eigen::Vector3d(-0.2, 0, 0.02), Eigen::Vector3d(0, 0, -30));
+  const Vec6 expected =
+      -ref.generalised_force(q, "forearm_link", Eigen::Vector3d(-0.2, 0, 0.02), Eigen::Vector3d(0, 0, -30));
   EXPECT_GT(expected.cwiseAbs().maxCoeff(), 5.0) << "the push must matter for the check to mean anything";
-  for (int j = 0; j < 6; ++j) EXPECT_NEAR(during[j] - before[j], expected[j], 0.02 * std::abs(expected[j]) + 0.05) << "joint " << j + 1;
+  for (int j = 0; j < 6; ++j)
+    EXPECT_NEAR(during[j] - before[j], expected[j], 0.02 * std::abs(expected[j]) + 0.05) << "joint " << j + 1;
   const auto after = p.run(1.5);
   EXPECT_TRUE(p.contacts().empty()) << "the push ends at 3 s";
   EXPECT_EQ(after.safety_mode, HAPTEL_SAFETY_NORMAL) << "30 N on the forearm is below every limit";
@@ -270,7 +279,8 @@ std::vector<haptel_robot_state> record(uint64_t seed, const std::string& scene) 
   std::vector<haptel_robot_state> out;
   for (int i = 0; i < 150; ++i) {
     const double t = i * 0.008;
-    EXPECT_EQ(p.command(HAPTEL_CMD_JOINT_VELOCITY, {0.1 * std::sin(3 * t), -0.1, 0.1, 0.2 * std::cos(2 * t), 0, 0.3}, i > 50 ? 1.0 : 0.0),
+    EXPECT_EQ(p.command(HAPTEL_CMD_JOINT_VELOCITY, {0.1 * std::sin(3 * t), -0.1, 0.1, 0.2 * std::cos(2 * t), 0, 0.3},
+                        i > 50 ? 1.0 : 0.0),
               HAPTEL_OK);
     out.push_back(p.read());
   }
@@ -293,19 +303,22 @@ namespace {
 
 // Moves the hand origin to `target` (B) at `speed`, holding the hand's orientation R_B_E0, with
 // resolved-rate control through the independent model's Jacobian, for `seconds`.
-haptel_robot_state move_hand(BulletPlugin& p, const ReferenceArm& ref, haptel_robot_state s, const Eigen::Vector3d& target,
-                             const Eigen::Matrix3d& R_B_E0, double speed, double g_r, double seconds) {
+haptel_robot_state move_hand(BulletPlugin& p, const ReferenceArm& ref, haptel_robot_state s,
+                             const Eigen::Vector3d& target, const Eigen::Matrix3d& R_B_E0, double speed, double g_r,
+                             double seconds) {
   for (double t = 0; t < seconds; t += 0.008) {
     Vec6 q;
     for (int j = 0; j < 6; ++j) q[j] = s.q[j];
     const Eigen::Isometry3d T_B_E = ref.frame("hand", q);
     const Eigen::Vector3d e = target - T_B_E.translation();
     Vec6 twist;
-    twist.head<3>() = e.norm() > 1e-4 ? Eigen::Vector3d(e.normalized() * std::min(speed, 3.0 * e.norm())) : Eigen::Vector3d::Zero();
+    twist.head<3>() =
+        e.norm() > 1e-4 ? Eigen::Vector3d(e.normalized() * std::min(speed, 3.0 * e.norm())) : Eigen::Vector3d::Zero();
     const Eigen::AngleAxisd err(R_B_E0 * T_B_E.linear().transpose());
     twist.tail<3>() = 2.0 * err.angle() * err.axis();
     const Vec6 qd = ref.jacobian(q, "hand", Eigen::Vector3d::Zero()).lu().solve(twist);
-    EXPECT_EQ(p.command(HAPTEL_CMD_JOINT_VELOCITY, std::vector<double>(qd.data(), qd.data() + 6), g_r), HAPTEL_OK) << p.error();
+    EXPECT_EQ(p.command(HAPTEL_CMD_JOINT_VELOCITY, std::vector<double>(qd.data(), qd.data() + 6), g_r), HAPTEL_OK)
+        << p.error();
     s = p.read();
   }
   return s;
@@ -332,8 +345,8 @@ objects:
   EXPECT_EQ(p.task().object_held, 0) << "open hand above the ball: the table still carries it";
   s = move_hand(p, ref, s, {0.508, 0.109, 0.1025}, R_B_E0, 0.15, 1.0, 1.5);  // close
   EXPECT_NEAR(s.g_r_measured, 1.0, 1e-9) << "the synergy motor reports the closure";
-  s = move_hand(p, ref, s, {0.508, 0.109, 0.30}, R_B_E0, 0.10, 1.0, 2.5);    // lift
-  s = move_hand(p, ref, s, {0.508, 0.109, 0.30}, R_B_E0, 0.10, 1.0, 1.2);    // hold still > 1 s
+  s = move_hand(p, ref, s, {0.508, 0.109, 0.30}, R_B_E0, 0.10, 1.0, 2.5);  // lift
+  s = move_hand(p, ref, s, {0.508, 0.109, 0.30}, R_B_E0, 0.10, 1.0, 1.2);  // hold still > 1 s
   task = p.task();
   EXPECT_EQ(task.object_held, 1) << "touching the hand and nothing else";
   EXPECT_GT(task.object_height_m, 0.15) << "lifted well above the paper's 5 cm";

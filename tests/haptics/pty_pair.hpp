@@ -2,9 +2,9 @@
 // path, exactly as it opens /dev/rfcommN; the test reads what reached the "armband" from the master.
 #pragma once
 
-#include <pty.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <pty.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -56,8 +56,10 @@ class PtyPair {
       if (::poll(&p, 1, 20) <= 0) continue;
       uint8_t buf[4096];
       const ssize_t got = ::read(master_, buf, std::min(sizeof buf, n - out.size()));
-      if (got > 0) out.insert(out.end(), buf, buf + got);
-      else std::this_thread::sleep_for(std::chrono::milliseconds(1));  // EIO while no slave is open
+      if (got > 0)
+        out.insert(out.end(), buf, buf + got);
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));  // EIO while no slave is open
     }
     return out;
   }

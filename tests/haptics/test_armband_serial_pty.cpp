@@ -17,16 +17,16 @@
 #include <thread>
 
 #include "plugin_harness.hpp"
-#include "wire_format.h"
 #include "pty_pair.hpp"
+#include "wire_format.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using haptel::test::Bytes;
+using haptel::test::PtyPair;
 using haptel_test::HapticInstance;
 using haptel_test::HapticLibrary;
-using haptel::test::PtyPair;
 using haptel_test::TestHost;
 using namespace std::chrono_literals;
 
@@ -43,13 +43,15 @@ Bytes framed(uint8_t seq, std::array<uint8_t, 4> m, uint8_t crc) {
 // hang detector with a wide margin, not a speed assertion.
 class Watchdog {
  public:
-  Watchdog(std::chrono::seconds limit, const char* what) : thread_([this, limit, what] {
-    std::unique_lock lock(m_);
-    if (!cv_.wait_for(lock, limit, [this] { return done_; })) {
-      std::fprintf(stderr, "WATCHDOG: %s did not return within %lld s\n", what, static_cast<long long>(limit.count()));
-      std::_Exit(3);
-    }
-  }) {}
+  Watchdog(std::chrono::seconds limit, const char* what)
+      : thread_([this, limit, what] {
+          std::unique_lock lock(m_);
+          if (!cv_.wait_for(lock, limit, [this] { return done_; })) {
+            std::fprintf(stderr, "WATCHDOG: %s did not return within %lld s\n", what,
+                         static_cast<long long>(limit.count()));
+            std::_Exit(3);
+          }
+        }) {}
   ~Watchdog() {
     {
       std::lock_guard lock(m_);
@@ -288,9 +290,8 @@ TEST(ArmbandSerial, WriteNeverBlocksWhenTheFarEndDoesNotRead) {
   Bytes stream;
   const auto guard = std::chrono::steady_clock::now() + 10s;
   auto ends_with_newest = [&] {
-    return stream.size() >= filled + 7 && stream[stream.size() - 7] == 0xA5 &&
-           stream[stream.size() - 5] == 0 && stream[stream.size() - 4] == 255 && stream[stream.size() - 3] == 0 &&
-           stream[stream.size() - 2] == 255;
+    return stream.size() >= filled + 7 && stream[stream.size() - 7] == 0xA5 && stream[stream.size() - 5] == 0 &&
+           stream[stream.size() - 4] == 255 && stream[stream.size() - 3] == 0 && stream[stream.size() - 2] == 255;
   };
   while (!ends_with_newest() && std::chrono::steady_clock::now() < guard) {
     const Bytes got = fa.read_exact(1, 50ms);

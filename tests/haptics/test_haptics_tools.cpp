@@ -48,7 +48,8 @@ TEST(HapticsWiringTest, PulsesEachMotorAloneThenAll) {
   for (std::size_t k = 0; k < 8; ++k) {
     const auto& pulse = steps[2 * k];
     const std::size_t site = k / 4, motor = k % 4;
-    EXPECT_EQ(pulse.label, std::string(site == 0 ? "forearm" : "upper_arm") + " motor " + std::to_string(motor + 1) + " of 4");
+    EXPECT_EQ(pulse.label,
+              std::string(site == 0 ? "forearm" : "upper_arm") + " motor " + std::to_string(motor + 1) + " of 4");
     EXPECT_DOUBLE_EQ(pulse.duration_s, 0.5);
     for (std::size_t s = 0; s < 2; ++s)
       for (std::size_t m = 0; m < 4; ++m)
@@ -212,16 +213,17 @@ TEST(HapticsDiscrimination, CsvFiles) {
             "trial,presented_site,presented_motor,answered_site,answered_motor,correct,response_s\n"
             "1,forearm,2,forearm,2,1,1.250\n"
             "2,upper_arm,4,forearm,4,0,0.500\n");
-  EXPECT_EQ(slurp(dir / "c.csv"),
-            "presented\\answered,forearm:1,forearm:2,forearm:3,forearm:4,upper_arm:1,upper_arm:2,upper_arm:3,upper_arm:4\n"
-            "forearm:1,0,0,0,0,0,0,0,0\n"
-            "forearm:2,0,1,0,0,0,0,0,0\n"
-            "forearm:3,0,0,0,0,0,0,0,0\n"
-            "forearm:4,0,0,0,0,0,0,0,0\n"
-            "upper_arm:1,0,0,0,0,0,0,0,0\n"
-            "upper_arm:2,0,0,0,0,0,0,0,0\n"
-            "upper_arm:3,0,0,0,0,0,0,0,0\n"
-            "upper_arm:4,0,0,0,1,0,0,0,0\n");
+  EXPECT_EQ(
+      slurp(dir / "c.csv"),
+      "presented\\answered,forearm:1,forearm:2,forearm:3,forearm:4,upper_arm:1,upper_arm:2,upper_arm:3,upper_arm:4\n"
+      "forearm:1,0,0,0,0,0,0,0,0\n"
+      "forearm:2,0,1,0,0,0,0,0,0\n"
+      "forearm:3,0,0,0,0,0,0,0,0\n"
+      "forearm:4,0,0,0,0,0,0,0,0\n"
+      "upper_arm:1,0,0,0,0,0,0,0,0\n"
+      "upper_arm:2,0,0,0,0,0,0,0,0\n"
+      "upper_arm:3,0,0,0,0,0,0,0,0\n"
+      "upper_arm:4,0,0,0,1,0,0,0,0\n");
   fs::remove_all(dir);
 }
 
@@ -263,8 +265,8 @@ TEST(HapticsRig, WiringTestThroughTheRealPluginLoading) {
     last = state;
   }
   const std::vector<std::string> expected = {
-      "forearm,255,0,0,0",   "forearm,0,255,0,0",   "forearm,0,0,255,0",   "forearm,0,0,0,255",
-      "upper_arm,255,0,0,0", "upper_arm,0,255,0,0", "upper_arm,0,0,255,0", "upper_arm,0,0,0,255",
+      "forearm,255,0,0,0",       "forearm,0,255,0,0",        "forearm,0,0,255,0",   "forearm,0,0,0,255",
+      "upper_arm,255,0,0,0",     "upper_arm,0,255,0,0",      "upper_arm,0,0,255,0", "upper_arm,0,0,0,255",
       "forearm,255,255,255,255", "upper_arm,255,255,255,255"};
   // The "all" step alternates forearm/upper_arm rows; keep the first occurrence of each.
   std::vector<std::string> distinct;

@@ -4,8 +4,8 @@
 
 #include <unistd.h>
 
-#include <cmath>
 #include <fcntl.h>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,9 +18,9 @@
 namespace {
 
 namespace fs = std::filesystem;
+using haptel::test::PtyPair;
 using haptel_test::HapticInstance;
 using haptel_test::HapticLibrary;
-using haptel::test::PtyPair;
 using haptel_test::TestHost;
 using namespace std::chrono_literals;
 

@@ -58,9 +58,7 @@ TEST(InputTools, SampleAsText) {
             "tracking=1  clutch=0");
 }
 
-std::string config_for(const std::string& input_block) {
-  return "backend: {plugin: fake}\ninput:\n" + input_block;
-}
+std::string config_for(const std::string& input_block) { return "backend: {plugin: fake}\ninput:\n" + input_block; }
 
 TEST(InputTools, ShowPlaysTheConfiguredRecording) {
   const TempFile csv("r.csv",
@@ -97,7 +95,8 @@ TEST(InputTools, ShowPlaysTheConfiguredRecording) {
 TEST(InputTools, AShippedConfigsRecordingIsFoundAsHaptelRunFindsIt) {
   // default.yaml names recordings/grasp_lift.csv relative to the asset folder, not the working directory.
   std::ostringstream log, out;
-  auto session = it::InputSession::from_config(std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/default.yaml", {}, log);
+  auto session =
+      it::InputSession::from_config(std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/default.yaml", {}, log);
   it::ShowOptions o;
   o.n = 2;
   o.pacing = it::Pacing::Fast;
@@ -112,7 +111,8 @@ TEST(InputTools, BadInputBlockNamesFileLineAndKey) {
     it::InputSession::from_config(cfg.path(), {}, log);
     FAIL() << "no error";
   } catch (const haptel::config::ConfigError& e) {
-    EXPECT_THAT(e.what(), ::testing::StartsWith(cfg.path() + ":5: input.speeed: unknown key for plug-in 'recorded_poses'"));
+    EXPECT_THAT(e.what(),
+                ::testing::StartsWith(cfg.path() + ":5: input.speeed: unknown key for plug-in 'recorded_poses'"));
   }
 }
 

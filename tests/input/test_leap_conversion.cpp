@@ -130,17 +130,18 @@ TEST(InputLeapConversion, NormalNotQuiteOrthogonalKeepsZOnTheHandDirection) {
 TEST(InputLeapConversion, GraspAngleEquationOne) {
   using haptel::leap::grasp_angle;
   const Eigen::Vector3d d(0, 1, 0);
-  EXPECT_NEAR(grasp_angle({0, 3, 0}, d), 0.0, 1e-7);                   // straight, any length
-  EXPECT_NEAR(grasp_angle({0, 0, -2}, d), pi / 2, kTol);               // bent at a right angle
-  EXPECT_NEAR(grasp_angle({0, 1, -1}, d), pi / 4, kTol);               // half way
+  EXPECT_NEAR(grasp_angle({0, 3, 0}, d), 0.0, 1e-7);                        // straight, any length
+  EXPECT_NEAR(grasp_angle({0, 0, -2}, d), pi / 2, kTol);                    // bent at a right angle
+  EXPECT_NEAR(grasp_angle({0, 1, -1}, d), pi / 4, kTol);                    // half way
   EXPECT_NEAR(grasp_angle({0, -1, -std::sqrt(3.0)}, d), 2 * pi / 3, kTol);  // 120 degrees
-  EXPECT_NEAR(grasp_angle({0, -5, 0}, d), pi, 1e-7);                   // folded back
+  EXPECT_NEAR(grasp_angle({0, -5, 0}, d), pi, 1e-7);                        // folded back
 }
 
 TEST(InputLeapConversion, DegenerateHandsAreRefusedWithAReason) {
   HandInL out;
   std::string why;
-  EXPECT_FALSE(haptel::leap::leap_hand_to_L(hand({0, 200, 0}, {0, 0, -1}, {0, 0, -1}, {0, 0, 0}, {0, 0, -1}), out, why));
+  EXPECT_FALSE(
+      haptel::leap::leap_hand_to_L(hand({0, 200, 0}, {0, 0, -1}, {0, 0, -1}, {0, 0, 0}, {0, 0, -1}), out, why));
   EXPECT_EQ(why, "palm normal parallel to the hand direction");
   EXPECT_FALSE(haptel::leap::leap_hand_to_L(hand({0, 200, 0}, {0, -1, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, -1}), out, why));
   EXPECT_EQ(why, "zero palm normal or hand direction");
@@ -199,14 +200,16 @@ TEST(InputLeapFrame, VersionAndEventMessagesAreRecognised) {
 
 TEST(InputLeapFrame, MissingOrMistypedFieldsNameTheirPath) {
   try {
-    haptel::leap::parse_message(R"({"id":1,"timestamp":2,"hands":[{"id":1,"type":"right","palmPosition":[0,0,0],"direction":[0,0,-1]}]})");
+    haptel::leap::parse_message(
+        R"({"id":1,"timestamp":2,"hands":[{"id":1,"type":"right","palmPosition":[0,0,0],"direction":[0,0,-1]}]})");
     FAIL() << "no throw";
   } catch (const haptel::leap::FrameError& e) {
     EXPECT_EQ(e.path, "hands[0].palmNormal");
     EXPECT_STREQ(e.what(), "hands[0].palmNormal: missing");
   }
   try {
-    haptel::leap::parse_message(R"({"id":1,"timestamp":2,"hands":[{"id":1,"type":"right","palmPosition":[0,"x",0],"palmNormal":[0,-1,0],"direction":[0,0,-1]}]})");
+    haptel::leap::parse_message(
+        R"({"id":1,"timestamp":2,"hands":[{"id":1,"type":"right","palmPosition":[0,"x",0],"palmNormal":[0,-1,0],"direction":[0,0,-1]}]})");
     FAIL() << "no throw";
   } catch (const haptel::leap::FrameError& e) {
     EXPECT_STREQ(e.what(), "hands[0].palmPosition[1]: expected a number, got string");

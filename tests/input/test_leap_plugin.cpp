@@ -11,20 +11,20 @@
 #include <numbers>
 #include <regex>
 
-#include "plugin_harness.hpp"
 #include "leap_emulator.hpp"
 #include "leap_test_frames.hpp"
+#include "plugin_harness.hpp"
 #include "temp_file.hpp"
 
 namespace {
 
-using haptel_test::InputInstance;
-using haptel_test::InputLibrary;
 using haptel::testing::LeapEmulator;
 using haptel::testing::LeapEmulatorScript;
-using haptel_test::TestHost;
 using haptel::testing::TestHand;
 using haptel::testing::wait_until;
+using haptel_test::InputInstance;
+using haptel_test::InputLibrary;
+using haptel_test::TestHost;
 using std::numbers::pi;
 
 const InputLibrary& library() {
@@ -80,12 +80,12 @@ TEST(InputLeapPlugin, ParsesEveryServedFrameAndAppliesTheTrackingRules) {
   LeapEmulatorScript script;
   script.step_mode = true;
   script.frames = {haptel::testing::frame_json(1, 1000, {right_at(10)}),
-                   haptel::testing::frame_json(2, 2000, {}),                  // no hand
+                   haptel::testing::frame_json(2, 2000, {}),  // no hand
                    haptel::testing::frame_json(3, 3000, {right_at(20)}),
-                   haptel::testing::frame_json(4, 4000, {left}),              // only the other hand
+                   haptel::testing::frame_json(4, 4000, {left}),  // only the other hand
                    haptel::testing::frame_json(5, 5000, {right_at(30)}),
-                   haptel::testing::frame_json(6, 6000, {unsure}),            // low confidence
-                   haptel::testing::frame_json(7, 7000, {left, bent})};       // both hands: the right one
+                   haptel::testing::frame_json(6, 6000, {unsure}),       // low confidence
+                   haptel::testing::frame_json(7, 7000, {left, bent})};  // both hands: the right one
   LeapEmulator emu(script);
   TestHost host;
   auto params = params_for(emu);
@@ -194,7 +194,8 @@ TEST(InputLeapPlugin, StaleFramesLoseTracking) {
 TEST(InputLeapPlugin, AFrozenServiceNeverBlocksSample) {
   LeapEmulatorScript script;
   script.step_mode = true;
-  script.frames = {haptel::testing::frame_json(1, 1000, {right_at(10)}), haptel::testing::frame_json(2, 2000, {right_at(20)})};
+  script.frames = {haptel::testing::frame_json(1, 1000, {right_at(10)}),
+                   haptel::testing::frame_json(2, 2000, {right_at(20)})};
   LeapEmulator emu(script);
   emu.freeze();  // the service's thread is stuck before the plug-in even connects
   auto params = params_for(emu);
@@ -206,7 +207,7 @@ TEST(InputLeapPlugin, AFrozenServiceNeverBlocksSample) {
   for (int i = 0; i < 2000; ++i) ASSERT_EQ(sample(in).tracking_valid, 0);
   emu.thaw();
   step(emu, in, [](InputInstance& i) { return at_x(i, 0.010); });
-  emu.freeze();  // stuck mid-stream, connection open
+  emu.freeze();                                                 // stuck mid-stream, connection open
   for (int i = 0; i < 2000; ++i) ASSERT_TRUE(at_x(in, 0.010));  // the latest sample, every time
   emu.thaw();
   step(emu, in, [](InputInstance& i) { return at_x(i, 0.020); });

@@ -9,19 +9,19 @@
 #include <haptel/sdk/types.hpp>
 #include <numbers>
 
-#include "plugin_harness.hpp"
 #include "leap_emulator.hpp"
 #include "leapc_abi.hpp"
 #include "leapc_frame.hpp"
+#include "plugin_harness.hpp"
 #include "temp_file.hpp"
 
 namespace {
 
 using namespace haptel::leapc;
+using haptel::testing::wait_until;
 using haptel_test::InputInstance;
 using haptel_test::InputLibrary;
 using haptel_test::TestHost;
-using haptel::testing::wait_until;
 using std::numbers::pi;
 
 LEAP_HAND right_hand_at(float x_mm, bool index_bent = false) {
@@ -181,10 +181,13 @@ TEST(InputLeapC, AbsentLibraryIsReportedAndAutoFallsBackToTheWebSocket) {
       << host.dump();
   // And it really speaks WebSocket: against the emulator it tracks.
   haptel::testing::LeapEmulatorScript script;
-  script.frames = {R"({"id":1,"timestamp":1,"hands":[{"id":1,"type":"right","palmPosition":[40,200,0],"palmNormal":[0,-1,0],"direction":[0,0,-1]}],"pointables":[{"id":11,"handId":1,"type":1,"dipPosition":[40,200,-70],"btipPosition":[40,200,-90]}]})"};
+  script.frames = {
+      R"({"id":1,"timestamp":1,"hands":[{"id":1,"type":"right","palmPosition":[40,200,0],"palmNormal":[0,-1,0],"direction":[0,0,-1]}],"pointables":[{"id":11,"handId":1,"type":1,"dipPosition":[40,200,-70],"btipPosition":[40,200,-90]}]})"};
   haptel::testing::LeapEmulator emu(script);
-  InputInstance ws(library(), {{"transport", "auto"}, {"leapc_search_path", "/nonexistent/haptel"},
-                               {"port", std::to_string(emu.port())}, {"stale_timeout_s", "30"}});
+  InputInstance ws(library(), {{"transport", "auto"},
+                               {"leapc_search_path", "/nonexistent/haptel"},
+                               {"port", std::to_string(emu.port())},
+                               {"stale_timeout_s", "30"}});
   ASSERT_TRUE(ws.ok());
   ws.start();
   ASSERT_TRUE(wait_until([&] { return at_x(ws, 0.040); }));

@@ -16,9 +16,9 @@
 
 namespace {
 
+using haptel::testing::TempFile;
 using haptel_test::InputInstance;
 using haptel_test::InputLibrary;
-using haptel::testing::TempFile;
 using std::numbers::pi;
 
 const InputLibrary& library() {
@@ -162,13 +162,15 @@ TEST(InputRecordedPlugin, SoftStartHoldsReleasedThenEasesIn) {
 }
 
 TEST(InputRecordedPlugin, LoopNeedsAReleasedWrap) {
-  const std::string clutched = "t_s,x_m,y_m,z_m,qx,qy,qz,qw,g_h_rad,tracking,clutch\n"
-                               "0,0.0,0,0.2,0,0,0,1,0,1,1\n"
-                               "1,0.1,0,0.2,0,0,0,1,0,1,1\n";
+  const std::string clutched =
+      "t_s,x_m,y_m,z_m,qx,qy,qz,qw,g_h_rad,tracking,clutch\n"
+      "0,0.0,0,0.2,0,0,0,1,0,1,1\n"
+      "1,0.1,0,0.2,0,0,0,1,0,1,1\n";
   const TempFile f("loop.csv", clutched);
   InputInstance bad(library(), {{"file", f.path()}, {"loop", "true"}});
   EXPECT_EQ(bad.create_status(), HAPTEL_E_CONFIG);
-  EXPECT_THAT(bad.create_error(), ::testing::HasSubstr("is clutched at both its start and its end, so each wrap would jump the robot"));
+  EXPECT_THAT(bad.create_error(),
+              ::testing::HasSubstr("is clutched at both its start and its end, so each wrap would jump the robot"));
   InputInstance ok(library(), {{"file", f.path()}, {"loop", "true"}, {"soft_start_s", "0.2"}});
   ASSERT_TRUE(ok.ok()) << ok.create_error();
   ok.start();
@@ -180,20 +182,23 @@ TEST(InputRecordedPlugin, LoopNeedsAReleasedWrap) {
 }
 
 TEST(InputRecordedPlugin, BadFileFailsCreateNamingFileLineColumn) {
-  const TempFile f("bad.csv", "t_s,x_m,y_m,z_m,qx,qy,qz,qw,g_h_rad,tracking,clutch\n"
-                              "0.0,0,0,0.2,0,0,0,1,0.1,1,0\n"
-                              "0.0,0,0,0.2,0,0,0,1,0.1,1,0\n");
+  const TempFile f("bad.csv",
+                   "t_s,x_m,y_m,z_m,qx,qy,qz,qw,g_h_rad,tracking,clutch\n"
+                   "0.0,0,0,0.2,0,0,0,1,0.1,1,0\n"
+                   "0.0,0,0,0.2,0,0,0,1,0.1,1,0\n");
   InputInstance in(library(), {{"file", f.path()}});
   EXPECT_FALSE(in.ok());
   EXPECT_EQ(in.create_status(), HAPTEL_E_CONFIG);
-  EXPECT_EQ(in.create_error(), f.path() + ":3:1: column 't_s': time 0 s is not after the previous sample's 0 s (line 2); "
-                                          "times must increase strictly");
+  EXPECT_EQ(in.create_error(), f.path() +
+                                   ":3:1: column 't_s': time 0 s is not after the previous sample's 0 s (line 2); "
+                                   "times must increase strictly");
 }
 
 TEST(InputRecordedPlugin, MissingFileSaysWhereItLooked) {
   InputInstance in(library(), {{"file", "recordings/does_not_exist.csv"}});
   EXPECT_EQ(in.create_status(), HAPTEL_E_CONFIG);
-  EXPECT_THAT(in.create_error(), ::testing::StartsWith("file: file 'recordings/does_not_exist.csv' not found (looked at "));
+  EXPECT_THAT(in.create_error(),
+              ::testing::StartsWith("file: file 'recordings/does_not_exist.csv' not found (looked at "));
   EXPECT_THAT(in.create_error(), ::testing::HasSubstr("/nonexistent-config-dir/recordings/does_not_exist.csv"));
   EXPECT_THAT(in.create_error(), ::testing::HasSubstr("assets/recordings/does_not_exist.csv"));
 }
@@ -286,7 +291,8 @@ TEST(InputShippedRecordings, GraspAndLiftClosesTheHandThenLifts) {
   in.start();
   const Replay r = replay(in, header_numbers(path, "duration_s").at(0));
   EXPECT_NEAR(r.max_g_h, 0.8 * pi, 0.01);
-  EXPECT_NEAR((r.T_E0_E.translation() - Eigen::Vector3d(d[0] + lift[0], d[1] + lift[1], d[2] + lift[2])).norm(), 0.0, 1e-3);
+  EXPECT_NEAR((r.T_E0_E.translation() - Eigen::Vector3d(d[0] + lift[0], d[1] + lift[1], d[2] + lift[2])).norm(), 0.0,
+              1e-3);
 }
 
 TEST(InputShippedRecordings, LeapFramesVersionPlaysLikeTheCsv) {

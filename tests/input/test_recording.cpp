@@ -77,7 +77,7 @@ TEST(InputRecordingCsv, AByteOrderMarkBeforeTheHeaderIsNotPartOfTheFirstColumn) 
 TEST(InputRecordingCsv, GraspFromDirectionVectorsUsesEquationOne) {
   const TempFile f("dirs.csv",
                    "t_s,x_m,y_m,z_m,qx,qy,qz,qw,hi34_x,hi34_y,hi34_z,hd_x,hd_y,hd_z,tracking,clutch\n"
-                   "0,0,0,0,0,0,0,1, 0,1,1, 0,2,0, 1,0\n"    // 45 degrees
+                   "0,0,0,0,0,0,0,1, 0,1,1, 0,2,0, 1,0\n"     // 45 degrees
                    "1,0,0,0,0,0,0,1, 0,0,-3, 0,1,0, 1,0\n");  // 90 degrees
   const auto rec = haptel::recorded::load_csv(f.path(), LoadOptions{});
   EXPECT_NEAR(rec.samples[0].g_h, pi / 4, 1e-12);
@@ -94,56 +94,52 @@ TEST(InputRecordingCsv, ClutchAlwaysEngagesWheneverTracked) {
 }
 
 TEST(InputRecordingCsv, NonMonotonicTimeNamesLineColumnAndThePreviousSample) {
-  const Failure f = bad_csv(kHeader + "0.0,0,0,0.2,0,0,0,1,0.1,1,0\n"
-                                      "0.5,0,0,0.2,0,0,0,1,0.1,1,0\n"
-                                      "0.4,0,0,0.2,0,0,0,1,0.1,1,0\n");
-  EXPECT_EQ(f.error, f.path + ":4:1: column 't_s': time 0.4 s is not after the previous sample's 0.5 s (line 3); "
-                              "times must increase strictly");
+  const Failure f = bad_csv(kHeader +
+                            "0.0,0,0,0.2,0,0,0,1,0.1,1,0\n"
+                            "0.5,0,0,0.2,0,0,0,1,0.1,1,0\n"
+                            "0.4,0,0,0.2,0,0,0,1,0.1,1,0\n");
+  EXPECT_EQ(f.error, f.path +
+                         ":4:1: column 't_s': time 0.4 s is not after the previous sample's 0.5 s (line 3); "
+                         "times must increase strictly");
   const Failure same = bad_csv(kHeader + "0.5,0,0,0.2,0,0,0,1,0.1,1,0\n0.5,0,0,0.2,0,0,0,1,0.1,1,0\n");
-  EXPECT_EQ(same.error, same.path + ":3:1: column 't_s': time 0.5 s is not after the previous sample's 0.5 s (line 2); "
-                                    "times must increase strictly");
+  EXPECT_EQ(same.error, same.path +
+                            ":3:1: column 't_s': time 0.5 s is not after the previous sample's 0.5 s (line 2); "
+                            "times must increase strictly");
 }
 
 TEST(InputRecordingCsv, NonUnitQuaternionNamesTheQuaternionColumns) {
   const Failure f = bad_csv(kHeader + "0.0,0,0,0.2,0,0,0,1.1,0.1,1,0\n");
-  EXPECT_EQ(f.error, f.path + ":2:13: quaternion (qx,qy,qz,qw) = (0,0,0,1.1) has norm 1.1, expected a unit quaternion "
-                           "(tolerance 0.001)");
+  EXPECT_EQ(f.error, f.path +
+                         ":2:13: quaternion (qx,qy,qz,qw) = (0,0,0,1.1) has norm 1.1, expected a unit quaternion "
+                         "(tolerance 0.001)");
 }
 
 TEST(InputRecordingCsv, NanAndGarbageNumbersNameTheirColumn) {
   Failure f;
   f = bad_csv(kHeader + "0.0,nan,0,0.2,0,0,0,1,0.1,1,0\n");
-  EXPECT_EQ(f.error,
-            f.path + ":2:5: column 'x_m': expected a finite number, got 'nan'");
+  EXPECT_EQ(f.error, f.path + ":2:5: column 'x_m': expected a finite number, got 'nan'");
   f = bad_csv(kHeader + "0.0,0,0,0.2,0,0,0,1,0.1x,1,0\n");
-  EXPECT_EQ(f.error,
-            f.path + ":2:21: column 'g_h_rad': expected a number, got '0.1x'");
+  EXPECT_EQ(f.error, f.path + ":2:21: column 'g_h_rad': expected a number, got '0.1x'");
   f = bad_csv(kHeader + "0.0,0,0,0.2,0,0,0,1,0.1,2,0\n");
-  EXPECT_EQ(f.error,
-            f.path + ":2:25: column 'tracking': expected 0 or 1, got '2'");
+  EXPECT_EQ(f.error, f.path + ":2:25: column 'tracking': expected 0 or 1, got '2'");
   f = bad_csv(kHeader + "0.0,0,0,0.2,0,0,0,1,4,1,0\n");
-  EXPECT_EQ(f.error,
-            f.path + ":2:21: column 'g_h_rad': expected an angle in [0, pi], got 4");
+  EXPECT_EQ(f.error, f.path + ":2:21: column 'g_h_rad': expected an angle in [0, pi], got 4");
 }
 
 TEST(InputRecordingCsv, MissingColumnsInHeaderOrRow) {
   Failure f;
   f = bad_csv("t_s,x_m,y_m,z_m,qx,qy,qz,g_h_rad,tracking,clutch\n0,0,0,0,0,0,0,0,1,0\n");
-  EXPECT_THAT(f.error,
-              ::testing::StartsWith(f.path + ":1: missing column 'qw'; expected the header t_s,x_m,"));
+  EXPECT_THAT(f.error, ::testing::StartsWith(f.path + ":1: missing column 'qw'; expected the header t_s,x_m,"));
   f = bad_csv("t_s,x_m,y_m,z_m,qx,qy,qz,qw,tracking,clutch\n");
-  EXPECT_THAT(f.error,
-              ::testing::StartsWith(f.path + ":1: missing column 'g_h_rad' (or hi34_x..hd_z)"));
+  EXPECT_THAT(f.error, ::testing::StartsWith(f.path + ":1: missing column 'g_h_rad' (or hi34_x..hd_z)"));
   f = bad_csv(kHeader + "0.0,0,0,0.2,0,0,0,1,0.1,1\n");
-  EXPECT_EQ(f.error,
-            f.path + ":2:26: row has 10 fields, the header (line 1) has 11: missing column 'clutch'");
+  EXPECT_EQ(f.error, f.path + ":2:26: row has 10 fields, the header (line 1) has 11: missing column 'clutch'");
   f = bad_csv("t_s,x_m,y_m,z_m,quat_x,qy,qz,qw,g_h_rad,tracking,clutch\n");
-  EXPECT_THAT(f.error,
-              ::testing::StartsWith(f.path + ":1:17: unknown column 'quat_x'"));
+  EXPECT_THAT(f.error, ::testing::StartsWith(f.path + ":1:17: unknown column 'quat_x'"));
   f = bad_csv("# only a comment\n");
-  EXPECT_EQ(f.error,
-            f.path + ": no header line; expected t_s,x_m,y_m,z_m,qx,qy,qz,qw,g_h_rad,tracking,clutch (or "
-                        "hi34_x,hi34_y,hi34_z,hd_x,hd_y,hd_z instead of g_h_rad)");
+  EXPECT_EQ(f.error, f.path +
+                         ": no header line; expected t_s,x_m,y_m,z_m,qx,qy,qz,qw,g_h_rad,tracking,clutch (or "
+                         "hi34_x,hi34_y,hi34_z,hd_x,hd_y,hd_z instead of g_h_rad)");
   f = bad_csv(kHeader);
   EXPECT_EQ(f.error, f.path + ": no data rows after the header; a recording needs at least one sample");
 }
@@ -213,13 +209,15 @@ TEST(InputRecordingLeap, BadFramesNameLineColumnOrField) {
   const std::string good = haptel::testing::frame_json(1, 100, {h});
   Failure f = bad_leap(good + "\n{\"id\":2,\"timestamp\":200,\"hands\":[}\n");
   EXPECT_THAT(f.error, ::testing::StartsWith(f.path + ":2:34: JSON syntax error at byte 34"));
-  f = bad_leap(good + "\n" +
-               R"({"id":2,"timestamp":200,"hands":[{"id":1,"type":"right","palmPosition":[0,0,0],"direction":[0,0,-1]}]})" +
-               "\n");
+  f = bad_leap(
+      good + "\n" +
+      R"({"id":2,"timestamp":200,"hands":[{"id":1,"type":"right","palmPosition":[0,0,0],"direction":[0,0,-1]}]})" +
+      "\n");
   EXPECT_EQ(f.error, f.path + ":2: field 'hands[0].palmNormal': missing");
   f = bad_leap(good + "\n" + haptel::testing::frame_json(2, 50, {h}) + "\n");
-  EXPECT_EQ(f.error, f.path + ":2: field 'timestamp': 50 us is not after the previous frame's 100 us (line 1); "
-                              "timestamps must increase strictly");
+  EXPECT_EQ(f.error, f.path +
+                         ":2: field 'timestamp': 50 us is not after the previous frame's 100 us (line 1); "
+                         "timestamps must increase strictly");
   f = bad_leap(haptel::testing::frame_json(1, 100, {}) + "\n");
   EXPECT_EQ(f.error,
             f.path + ": no frame has a tracked hand matching the rules (hand side, min_confidence); nothing to play");

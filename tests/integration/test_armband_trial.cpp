@@ -102,8 +102,9 @@ TEST(ArmbandTrial, BytesOnTheWireAreEq14OfTheLoggedWrenchesAtTheSendTimes) {
       }
     }
   });
-  const std::string cmd = "HAPTEL_PLUGIN_PATH=" HAPTEL_LOOP_FIXTURE_DIR " " HAPTEL_EXE " run " + (dir / "trial.yaml").string() +
-                          " --realtime --duration 1.0 -q --out " + (dir / "out").string() + " </dev/null";
+  const std::string cmd = "HAPTEL_PLUGIN_PATH=" HAPTEL_LOOP_FIXTURE_DIR " " HAPTEL_EXE " run " +
+                          (dir / "trial.yaml").string() + " --realtime --duration 1.0 -q --out " +
+                          (dir / "out").string() + " </dev/null";
   const int status = std::system(cmd.c_str());
   done.store(true);
   reader.join();
@@ -117,7 +118,9 @@ TEST(ArmbandTrial, BytesOnTheWireAreEq14OfTheLoggedWrenchesAtTheSendTimes) {
   std::vector<std::string> names;
   std::stringstream hs(header);
   for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
-  auto col = [&](const std::string& n) { return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin()); };
+  auto col = [&](const std::string& n) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
   struct Schedule {
     double next = 0.0;
     bool was_active = false;

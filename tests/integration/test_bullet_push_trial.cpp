@@ -30,12 +30,13 @@ class BulletPushTrial : public ::testing::TestWithParam<const char*> {
     fs::create_directories(dir_);
     // The validation scene's table and pose (upper arm up, forearm level), one 30 N push down on the
     // forearm from 1 s to 3 s, nothing else.
-    std::ofstream(dir_ / "push.yaml") << "name: push_link3\n"
-                                         "table:\n  size: [1.02, 0.75, 0.04]\n  pose: {xyz: [0.40, 0.0, -0.02]}\n"
-                                         "robot:\n  q0: [0, -1.5708, 1.5708, 0, 1.5708, -1.5708]\n"
-                                         "target: \"\"\n"
-                                         "forces:\n  - {link: forearm_link, point: [-0.20, 0.0, 0.02], force: [0, 0, -30], "
-                                         "start: 1.0, end: 3.0}\n";
+    std::ofstream(dir_ / "push.yaml")
+        << "name: push_link3\n"
+           "table:\n  size: [1.02, 0.75, 0.04]\n  pose: {xyz: [0.40, 0.0, -0.02]}\n"
+           "robot:\n  q0: [0, -1.5708, 1.5708, 0, 1.5708, -1.5708]\n"
+           "target: \"\"\n"
+           "forces:\n  - {link: forearm_link, point: [-0.20, 0.0, 0.02], force: [0, 0, -30], "
+           "start: 1.0, end: 3.0}\n";
     // An operator who never engages the clutch: the robot holds still.
     std::ofstream(dir_ / "still.csv") << "t_s,x_m,y_m,z_m,qx,qy,qz,qw,g_h_rad,tracking,clutch\n"
                                          "0.0,0,0,0.2,-0.707106781,0,0,0.707106781,0.1,1,0\n"
@@ -47,9 +48,10 @@ class BulletPushTrial : public ::testing::TestWithParam<const char*> {
 
 TEST_P(BulletPushTrial, ThirtyNewtonsOnLinkThreeTurnOnTheUpperArmChannelOnly) {
   const haptel_test::CommandRun r = haptel_test::run_command(
-      "HAPTEL_PLUGIN_PATH= " + std::string(HAPTEL_EXE) + " run " + HAPTEL_SOURCE_DIR + "/assets/configs/default.yaml --fast -q" +
-      " --duration 4 --out " + (dir_ / "out").string() + " --set scene=" + (dir_ / "push.yaml").string() +
-      " --set input.file=" + (dir_ / "still.csv").string() + " --set estimation.estimator=" + GetParam() + " 2>&1");
+      "HAPTEL_PLUGIN_PATH= " + std::string(HAPTEL_EXE) + " run " + HAPTEL_SOURCE_DIR +
+      "/assets/configs/default.yaml --fast -q" + " --duration 4 --out " + (dir_ / "out").string() +
+      " --set scene=" + (dir_ / "push.yaml").string() + " --set input.file=" + (dir_ / "still.csv").string() +
+      " --set estimation.estimator=" + GetParam() + " 2>&1");
   ASSERT_EQ(r.code, 0) << r.out;
   const haptel_test::LogTable log = read_log(dir_ / "out" / "log.csv");
   ASSERT_EQ(log.rows.size(), 500u);
@@ -83,9 +85,10 @@ TEST(BulletTrial, TwoRunsWithOneSeedWriteTheSameLogAndAnotherSeedDoesNot) {
   const fs::path dir = fs::temp_directory_path() / ("haptel_determinism_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   auto run = [&](const std::string& name, int seed) {
-    const haptel_test::CommandRun r = haptel_test::run_command(
-        "HAPTEL_PLUGIN_PATH= " + std::string(HAPTEL_EXE) + " run " + HAPTEL_SOURCE_DIR + "/assets/configs/default.yaml --fast -q" +
-        " --duration 3 --out " + (dir / name).string() + " --set run.seed=" + std::to_string(seed) + " 2>&1");
+    const haptel_test::CommandRun r =
+        haptel_test::run_command("HAPTEL_PLUGIN_PATH= " + std::string(HAPTEL_EXE) + " run " + HAPTEL_SOURCE_DIR +
+                                 "/assets/configs/default.yaml --fast -q" + " --duration 3 --out " +
+                                 (dir / name).string() + " --set run.seed=" + std::to_string(seed) + " 2>&1");
     EXPECT_EQ(r.code, 0) << r.out;
     std::ifstream in(dir / name / "log.csv", std::ios::binary);
     std::stringstream bytes;

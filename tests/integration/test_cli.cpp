@@ -37,7 +37,9 @@ TEST(Cli, PluginsListsTheInTreePluginsAndARefusal) {
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* name : {"bullet", "fake", "recorded_poses", "leap", "armband_serial", "virtual_armband"})
     EXPECT_NE(r.out.find(std::string("\n  ") + name + " "), std::string::npos) << name << " missing in\n" << r.out;
-  EXPECT_NE(r.out.find("libexample_wrong_abi.so\n      built for ABI 2.0, this runtime speaks ABI 1.1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("libexample_wrong_abi.so\n      built for ABI 2.0, this runtime speaks ABI 1.1"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(Cli, DescribePrintsTheSchemaAndUnknownNameIsUsageError) {
@@ -67,8 +69,8 @@ TEST(Cli, BadUsageExitsTwo) {
 
 TEST(Cli, DefaultSimulatedTrialLeavesLogAndSummary) {
   const fs::path out = scratch("default");
-  const Result r = haptel("run " + std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/default.yaml --out " + out.string() +
-                          " --duration 5 -q");
+  const Result r = haptel("run " + std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/default.yaml --out " +
+                          out.string() + " --duration 5 -q");
   ASSERT_EQ(r.code, 0) << r.out;
   ASSERT_TRUE(fs::exists(out / "log.csv"));
   std::ifstream js(out / "summary.json");
@@ -125,7 +127,8 @@ TEST(Cli, TheShippedReachRecordingDrivesTheRobotToTheBallArea) {
   // and no further. "The ball area": the end effector comes within 5 cm of the ball horizontally and
   // below 0.35 m (it starts 0.42 m up, 0.31 m away).
   const fs::path out = scratch("ball_area");
-  const Result r = haptel("run --fast --set input.file=recordings/reach_clutch.csv --out " + out.string() + " --duration 15 -q");
+  const Result r =
+      haptel("run --fast --set input.file=recordings/reach_clutch.csv --out " + out.string() + " --duration 15 -q");
   ASSERT_EQ(r.code, 0) << r.out;
   const haptel_test::LogTable log = haptel_test::read_log(out / "log.csv");
   for (const char* c : {"E_x", "E_y", "E_z"}) ASSERT_TRUE(log.has(c)) << c;
@@ -172,7 +175,9 @@ TEST(Cli, ADurationThatIsNotAPositiveFiniteTimeIsRefused) {
 TEST(Cli, ReportReadsTheSummary) {
   const fs::path out = scratch("report");
   ASSERT_EQ(haptel("run " + std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/fake.yaml --out " + out.string() +
-                   " --duration 1 -q").code, 0);
+                   " --duration 1 -q")
+                .code,
+            0);
   const Result r = haptel("report " + out.string());
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("outcome           completed"), std::string::npos) << r.out;

@@ -52,8 +52,11 @@ TEST_F(Fig6Trial, TheArmbandsFollowThePapersSequence) {
   const haptel_test::LogTable log = haptel_test::read_log(out_ / "log.csv");
   ASSERT_EQ(log.rows.size(), 1625u);  // 13 s at 8 ms
   // Each phase from 0.1 s after its weight changes (the estimate settling) to just before the next.
-  const Phase phases[] = {{0.1, 1.95, false, false}, {2.1, 4.95, true, false}, {5.1, 7.95, true, true},
-                          {8.1, 10.95, false, true}, {11.1, 13.0, false, false}};
+  const Phase phases[] = {{0.1, 1.95, false, false},
+                          {2.1, 4.95, true, false},
+                          {5.1, 7.95, true, true},
+                          {8.1, 10.95, false, true},
+                          {11.1, 13.0, false, false}};
   for (const Phase& ph : phases) {
     int rows = 0, wrong = 0;
     for (std::size_t k = 0; k < log.rows.size(); ++k) {

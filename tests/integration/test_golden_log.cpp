@@ -20,8 +20,8 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Golden {
-  std::string args;                          // after `haptel run`
-  std::map<std::string, std::string> sha256; // file name -> digest
+  std::string args;                           // after `haptel run`
+  std::map<std::string, std::string> sha256;  // file name -> digest
 };
 
 // golden_logs.txt: "trial NAME ARGS..." lines, each followed by "  FILE DIGEST" lines.
@@ -59,9 +59,9 @@ TEST_P(GoldenLog, TrialWritesTheRecordedBytes) {
   const Golden& golden = goldens.at(GetParam());
   const fs::path out = fs::temp_directory_path() / ("haptel_golden_" + std::to_string(::getpid()) + "_" + GetParam());
   fs::remove_all(out);
-  const auto run = haptel_test::run_command("cd '" + std::string(HAPTEL_SOURCE_DIR) + "' && HAPTEL_PLUGIN_PATH= " +
-                                            HAPTEL_EXE + " run" + golden.args + " -q --out '" + out.string() +
-                                            "' 2>&1");
+  const auto run =
+      haptel_test::run_command("cd '" + std::string(HAPTEL_SOURCE_DIR) + "' && HAPTEL_PLUGIN_PATH= " + HAPTEL_EXE +
+                               " run" + golden.args + " -q --out '" + out.string() + "' 2>&1");
   ASSERT_EQ(run.code, 0) << run.out;
   ASSERT_FALSE(golden.sha256.empty());
   for (const auto& [file, digest] : golden.sha256)

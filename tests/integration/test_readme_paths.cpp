@@ -199,8 +199,8 @@ std::vector<std::string> missing_paths(const std::string& markdown, const fs::pa
 // vendored third-party code (which documents its own tree).
 std::vector<fs::path> markdown_files(const fs::path& root) {
   const std::set<std::string> generated = generated_folders(root);
-  const std::set<std::string> vendored = {"third_party", "third-party", "thirdparty", "vendor", "vendored",
-                                          "external", "_deps", "node_modules"};
+  const std::set<std::string> vendored = {"third_party", "third-party", "thirdparty", "vendor",
+                                          "vendored",    "external",    "_deps",      "node_modules"};
   std::vector<fs::path> out;
   for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator(); ++it) {
     const std::string name = it->path().filename().string();
@@ -233,13 +233,18 @@ TEST(ReadmePaths, ExtractorFindsCodeWordsAndRelativeLinksAndSkipsFencesAndUrls) 
       "[ref]: ../other/file.md\n"
       "<img src=\"assets/fig.png\"> and `a/b` before a stray ` backtick\n"
       "Prose names tests/loop, I/O and (core/src/stages).\n";
-  const std::vector<std::string> expected = {
-      "1 inline code core/include/haptel/abi.h", "1 inline code assets/configs/leap.yaml",
-      "2 link backends/bullet/README.md",        "6 inline code inside/here",
-      "6 inline code out/x",                     "6 inline code tests/loop/test_loop.cpp",
-      "7 link ../other/file.md",                 "8 inline code a/b",
-      "8 link assets/fig.png",                   "9 prose tests/loop",
-      "9 prose I/O",                             "9 prose core/src/stages"};
+  const std::vector<std::string> expected = {"1 inline code core/include/haptel/abi.h",
+                                             "1 inline code assets/configs/leap.yaml",
+                                             "2 link backends/bullet/README.md",
+                                             "6 inline code inside/here",
+                                             "6 inline code out/x",
+                                             "6 inline code tests/loop/test_loop.cpp",
+                                             "7 link ../other/file.md",
+                                             "8 inline code a/b",
+                                             "8 link assets/fig.png",
+                                             "9 prose tests/loop",
+                                             "9 prose I/O",
+                                             "9 prose core/src/stages"};
   EXPECT_THAT(texts(references(sample)), ::testing::ElementsAreArray(expected));
 }
 
@@ -263,10 +268,10 @@ TEST(ReadmePaths, ABogusPathIsReportedAndRealOnesAreNot) {
   EXPECT_THAT(missing_paths("[bullet](../bullet/README.md), [up](../../README.md), [gone](../gone.md)\n", root,
                             "backends/ur_rtde/README.md"),
               ::testing::ElementsAre("backends/ur_rtde/README.md:1: `../gone.md` does not exist (link)"));
-  EXPECT_THAT(missing_paths("`firmware/README.md` and `firmware/nothing.c`\n", root,
-                            "plugins/haptic_armband_serial/README.md"),
-              ::testing::ElementsAre("plugins/haptic_armband_serial/README.md:1: `firmware/nothing.c` does not exist "
-                                     "(inline code)"));
+  EXPECT_THAT(
+      missing_paths("`firmware/README.md` and `firmware/nothing.c`\n", root, "plugins/haptic_armband_serial/README.md"),
+      ::testing::ElementsAre("plugins/haptic_armband_serial/README.md:1: `firmware/nothing.c` does not exist "
+                             "(inline code)"));
 }
 
 TEST(ReadmePaths, EveryPathTheDocumentationNamesExists) {

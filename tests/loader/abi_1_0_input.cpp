@@ -20,11 +20,30 @@ const char* last_error(void*) { return ""; }
 void trap_feel(void*, const haptel_haptic_frame*) { __builtin_trap(); }
 void trap_see(void*, const haptel_operator_view*) { __builtin_trap(); }
 
-const haptel_input_vtable kVtable = {static_cast<uint32_t>(offsetof(haptel_input_vtable, feel)), create, destroy, start,
-                                     stop, sample, last_error, trap_feel, trap_see};
-const haptel_descriptor kDescriptor = {sizeof(haptel_descriptor), HAPTEL_ABI_MAJOR, 0, HAPTEL_KIND_INPUT,
-                                       "abi_1_0_input", "1.0.0", "1.0.0", "hand-written", 0, 0,
-                                       sizeof(haptel_hand_sample), 0, nullptr, 0, &kVtable};
+const haptel_input_vtable kVtable = {static_cast<uint32_t>(offsetof(haptel_input_vtable, feel)),
+                                     create,
+                                     destroy,
+                                     start,
+                                     stop,
+                                     sample,
+                                     last_error,
+                                     trap_feel,
+                                     trap_see};
+const haptel_descriptor kDescriptor = {sizeof(haptel_descriptor),
+                                       HAPTEL_ABI_MAJOR,
+                                       0,
+                                       HAPTEL_KIND_INPUT,
+                                       "abi_1_0_input",
+                                       "1.0.0",
+                                       "1.0.0",
+                                       "hand-written",
+                                       0,
+                                       0,
+                                       sizeof(haptel_hand_sample),
+                                       0,
+                                       nullptr,
+                                       0,
+                                       &kVtable};
 }  // namespace
 
 extern "C" HAPTEL_EXPORT const haptel_descriptor* haptel_plugin_entry(void) { return &kDescriptor; }

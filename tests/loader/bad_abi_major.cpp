@@ -4,8 +4,21 @@
 #include "haptel/abi.h"
 
 namespace {
-const haptel_descriptor kDescriptor = {sizeof(haptel_descriptor), 2, 0, HAPTEL_KIND_BACKEND, "wrong_abi", "9.9.9",
-                                       "9.0.0", "hand-written", 0, 0, 0, 0, nullptr, 0, nullptr};
+const haptel_descriptor kDescriptor = {sizeof(haptel_descriptor),
+                                       2,
+                                       0,
+                                       HAPTEL_KIND_BACKEND,
+                                       "wrong_abi",
+                                       "9.9.9",
+                                       "9.0.0",
+                                       "hand-written",
+                                       0,
+                                       0,
+                                       0,
+                                       0,
+                                       nullptr,
+                                       0,
+                                       nullptr};
 }
 
 extern "C" HAPTEL_EXPORT const haptel_descriptor* haptel_plugin_entry(void) { return &kDescriptor; }

@@ -15,7 +15,9 @@ constexpr haptel_param_spec kParams[] = {
 class GoodBackend final : public haptel::sdk::Backend {
  public:
   GoodBackend(const haptel::sdk::Host&, const haptel::sdk::Params& p)
-      : gain_(p.number("gain")), throw_(p.boolean("throw_in_read")), fail_activate_(p.has("fail_activate") && p.boolean("fail_activate")) {}
+      : gain_(p.number("gain")),
+        throw_(p.boolean("throw_in_read")),
+        fail_activate_(p.has("fail_activate") && p.boolean("fail_activate")) {}
   static std::span<const haptel_param_spec> params() { return kParams; }
   haptel_status configure(haptel_backend_info& info) override {
     info.n_joints = 6;

@@ -62,7 +62,8 @@ TEST(Loader, RefusesALibraryWithoutEntryPoint) {
 }
 
 TEST(Loader, RefusesANullRequiredFunction) {
-  EXPECT_EQ(refusal(HAPTEL_FIXTURE_missing_required_fn), "required function 'read_state' is NULL in the backend vtable");
+  EXPECT_EQ(refusal(HAPTEL_FIXTURE_missing_required_fn),
+            "required function 'read_state' is NULL in the backend vtable");
 }
 
 TEST(Loader, MissingFileIsADlopenRefusal) {
@@ -182,7 +183,8 @@ TEST(ParamValidation, ChecksTheBlockAgainstThePluginSchema) {
   std::string reason;
   ASSERT_TRUE(plugin::load_plugin_file(HAPTEL_FIXTURE_good, info, reason)) << reason;
   const std::span<const haptel_param_spec> schema(info.descriptor->params, info.descriptor->n_params);
-  config::PluginBlock block{"backend", "good_backend", 3, {{"gain", "abc", false, false, 5}, {"name", "n", false, false, 4}}};
+  config::PluginBlock block{
+      "backend", "good_backend", 3, {{"gain", "abc", false, false, 5}, {"name", "n", false, false, 4}}};
   try {
     config::validate_plugin_params("trial.yaml", block, schema);
     FAIL();
@@ -201,7 +203,11 @@ TEST(ParamValidation, ChecksTheBlockAgainstThePluginSchema) {
     config::validate_plugin_params("trial.yaml", block, schema);
     FAIL();
   } catch (const config::ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("trial.yaml:6: backend.gian: unknown key for plug-in 'good_backend' (it takes: gain, name, throw_in_read, fail_activate)", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("trial.yaml:6: backend.gian: unknown key for plug-in 'good_backend' (it "
+                                          "takes: gain, name, throw_in_read, fail_activate)",
+                                          0),
+              0u)
+        << e.what();
   }
   block.params = {{"name", "n", false, false, 4}};
   const auto kv = config::validate_plugin_params("trial.yaml", block, schema);
@@ -232,7 +238,8 @@ TEST(Registry, SearchOrderShadowingAndRefusals) {
     reg.require("good_backend", HAPTEL_KIND_INPUT);
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("is a backend plug-in, a input plug-in is needed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is a backend plug-in, a input plug-in is needed"), std::string::npos)
+        << e.what();
   }
   try {
     reg.require("bullet", HAPTEL_KIND_BACKEND);
@@ -240,7 +247,7 @@ TEST(Registry, SearchOrderShadowingAndRefusals) {
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("no backend plug-in named 'bullet'"), std::string::npos) << m;
-    EXPECT_NE(m.find(a.string()), std::string::npos) << m;  // says where it looked
+    EXPECT_NE(m.find(a.string()), std::string::npos) << m;                // says where it looked
     EXPECT_NE(m.find("good_backend (backend)"), std::string::npos) << m;  // and what it found
   }
   fs::remove_all(a);

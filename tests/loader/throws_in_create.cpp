@@ -6,7 +6,9 @@
 namespace {
 class ThrowingBackend final : public haptel::sdk::Backend {
  public:
-  ThrowingBackend(const haptel::sdk::Host&, const haptel::sdk::Params&) { throw std::logic_error("bug in constructor"); }
+  ThrowingBackend(const haptel::sdk::Host&, const haptel::sdk::Params&) {
+    throw std::logic_error("bug in constructor");
+  }
   static std::span<const haptel_param_spec> params() { return {}; }
   haptel_status configure(haptel_backend_info&) override { return HAPTEL_OK; }
   haptel_status activate() override { return HAPTEL_OK; }

@@ -19,8 +19,12 @@ constexpr haptel_param_spec kParams[] = {
 class ScriptedInput final : public haptel::sdk::InputDevice {
  public:
   ScriptedInput(const haptel::sdk::Host&, const haptel::sdk::Params& p)
-      : on_(p.number("clutch_on_s")), off_(p.number("clutch_off_s")), v_(p.numbers("velocity_H")),
-        lost_from_(p.number("tracking_lost_from_s")), lost_to_(p.number("tracking_lost_to_s")), g_h_(p.number("g_h")) {
+      : on_(p.number("clutch_on_s")),
+        off_(p.number("clutch_off_s")),
+        v_(p.numbers("velocity_H")),
+        lost_from_(p.number("tracking_lost_from_s")),
+        lost_to_(p.number("tracking_lost_to_s")),
+        g_h_(p.number("g_h")) {
     if (v_.size() != 3) throw haptel::sdk::ConfigError("velocity_H: expected 3 numbers");
   }
   static std::span<const haptel_param_spec> params() { return kParams; }

@@ -24,7 +24,9 @@ class Lane : public ::testing::Test {
   void SetUp() override {
     file_ = fs::temp_directory_path() / ("haptel_lane_" + std::to_string(::getpid()) + ".csv");
     std::string reason;
-    ASSERT_TRUE(plugin::load_plugin_file(std::string(HAPTEL_LOOP_FIXTURE_DIR) + "/libloopfix_capture_haptic.so", info_, reason)) << reason;
+    ASSERT_TRUE(
+        plugin::load_plugin_file(std::string(HAPTEL_LOOP_FIXTURE_DIR) + "/libloopfix_capture_haptic.so", info_, reason))
+        << reason;
     host_.struct_size = sizeof(host_);
   }
   void TearDown() override { fs::remove(file_); }
@@ -54,7 +56,8 @@ class Lane : public ::testing::Test {
     std::ifstream in(file_);
     for (std::string line; std::getline(in, line);) {
       Frame f{};
-      if (std::sscanf(line.c_str(), "%lld,%u,%lf,%lf,%lf,%lf", &f.t_ns, &f.site, &f.m[0], &f.m[1], &f.m[2], &f.m[3]) == 6 &&
+      if (std::sscanf(line.c_str(), "%lld,%u,%lf,%lf,%lf,%lf", &f.t_ns, &f.site, &f.m[0], &f.m[1], &f.m[2], &f.m[3]) ==
+              6 &&
           f.site == 0)
         out.push_back(f);
     }
@@ -88,7 +91,8 @@ TEST_F(Lane, SilentChannelGetsZeroFramesEveryPeriod) {
 
 TEST_F(Lane, OnsetIsSentAtOnceAndRestartsTheGrid) {
   // active from t = 104 ms on
-  const auto frames = run(true, 8 * kMs, 60, 0.2, [](int64_t t) { return forearm(t >= 104 * kMs ? 255 : 0, t >= 104 * kMs); });
+  const auto frames =
+      run(true, 8 * kMs, 60, 0.2, [](int64_t t) { return forearm(t >= 104 * kMs ? 255 : 0, t >= 104 * kMs); });
   ASSERT_GE(frames.size(), 3u);
   EXPECT_EQ(frames[0].t_ns, 0);
   EXPECT_EQ(frames[1].t_ns, 104 * kMs);

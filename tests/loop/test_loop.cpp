@@ -26,19 +26,23 @@ class Loop : public ::testing::Test {
  protected:
   void SetUp() override {
     setenv("HAPTEL_PLUGIN_PATH", (std::string(HAPTEL_LOOP_FIXTURE_DIR) + ":" + HAPTEL_BUILD_PLUGIN_DIR).c_str(), 1);
-    dir_ = fs::temp_directory_path() /
-           ("haptel_loop_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("haptel_loop_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     loop::stop_requested().store(false);
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  std::string config(const std::string& backend_extra = "", const std::string& input_extra = "", const std::string& rest = "") {
+  std::string config(const std::string& backend_extra = "", const std::string& input_extra = "",
+                     const std::string& rest = "") {
     const fs::path p = dir_ / "trial.yaml";
-    std::ofstream(p) << "backend:\n  plugin: fake\n" << backend_extra << "input:\n  plugin: scripted_input\n" << input_extra
+    std::ofstream(p) << "backend:\n  plugin: fake\n"
+                     << backend_extra << "input:\n  plugin: scripted_input\n"
+                     << input_extra
                      << "haptics:\n  - plugin: capture_haptic\n    file: " << (dir_ / "frames.csv").string() << "\n"
-                     << "robot:\n  urdf: " << HAPTEL_URDF << "\n" << rest;
+                     << "robot:\n  urdf: " << HAPTEL_URDF << "\n"
+                     << rest;
     return p.string();
   }
 
@@ -82,7 +86,7 @@ TEST_F(Loop, RunsAFixedNumberOfCyclesAndLogsEachOne) {
   EXPECT_EQ(log_lines[0].rfind("t,q1,q2,q3,q4,q5,q6,qd1,", 0), 0u);
   EXPECT_NE(log_lines[0].find(",w_fx,w_fy,w_fz,w_tx,w_ty,w_tz,ww_fx,"), std::string::npos);
   EXPECT_NE(log_lines[0].find(",D_x,D_y,D_z,D_qx,D_qy,D_qz,D_qw,E_x,"), std::string::npos);
-  EXPECT_EQ(log_lines[1].rfind("0,", 0), 0u);           // t = 0 at the first cycle
+  EXPECT_EQ(log_lines[1].rfind("0,", 0), 0u);  // t = 0 at the first cycle
   EXPECT_EQ(log_lines[2].rfind("0.008,", 0), 0u);
   ASSERT_TRUE(fs::exists(dir_ / "out" / "summary.json"));
   std::ifstream js(dir_ / "out" / "summary.json");
@@ -120,7 +124,11 @@ TEST_F(Loop, EachRowHoldsTheGroundTruthOfItsOwnCycle) {
     if (compared++ == 0) dist_first = want[log::col::gt_dist];
     dist_last = want[log::col::gt_dist];
   };
-  ASSERT_EQ(run(config("", "  velocity_H: [0, 0, 0.1]\n", "truth:\n  distance_cutoff: 2.0\n  ignore_links: base_link,shoulder_link,upper_arm_link\n"), 200, s, error, check), 0) << error;
+  ASSERT_EQ(run(config("", "  velocity_H: [0, 0, 0.1]\n",
+                       "truth:\n  distance_cutoff: 2.0\n  ignore_links: base_link,shoulder_link,upper_arm_link\n"),
+                200, s, error, check),
+            0)
+      << error;
   EXPECT_EQ(compared, 200);
   EXPECT_GT(std::abs(dist_last - dist_first), 0.05) << "the arm must move relative to the table";
 }
@@ -159,11 +167,13 @@ TEST_F(Loop, RobotProtectiveStopEndsTheTrialWithThatOutcome) {
 
 TEST_F(Loop, UnknownPluginIsAUsageError) {
   const fs::path p = dir_ / "bad.yaml";
-  std::ofstream(p) << "backend: {plugin: warp_drive}\ninput: {plugin: scripted_input}\nrobot: {urdf: " << HAPTEL_URDF << "}\n";
+  std::ofstream(p) << "backend: {plugin: warp_drive}\ninput: {plugin: scripted_input}\nrobot: {urdf: " << HAPTEL_URDF
+                   << "}\n";
   log::TrialSummary s;
   std::string error;
   EXPECT_EQ(run(p.string(), 10, s, error), loop::kExitUsage);
-  EXPECT_NE(error.find(p.string() + ":1: backend.plugin: no backend plug-in named 'warp_drive'"), std::string::npos) << error;
+  EXPECT_NE(error.find(p.string() + ":1: backend.plugin: no backend plug-in named 'warp_drive'"), std::string::npos)
+      << error;
 }
 
 TEST_F(Loop, HoldsUntilClutchedThenFollowsAndHoldsOnTrackingLoss) {
@@ -236,11 +246,12 @@ TEST_F(Loop, HapticFramesAtThePeriodAndAtOnceOnOnset) {
 namespace {
 // Starts a realtime run, waits until it logs, sends `signal_number` and checks what it leaves.
 void interrupt_a_run(int signal_number, int expected_exit) {
-  const fs::path out = fs::temp_directory_path() / ("haptel_signal_" + std::to_string(::getpid()) + "_" +
-                                                    std::to_string(signal_number));
+  const fs::path out =
+      fs::temp_directory_path() / ("haptel_signal_" + std::to_string(::getpid()) + "_" + std::to_string(signal_number));
   fs::remove_all(out);
   const fs::path cfg = out.string() + ".yaml";
-  std::ofstream(cfg) << "backend: {plugin: fake}\ninput: {plugin: scripted_input}\nrobot: {urdf: " << HAPTEL_URDF << "}\n";
+  std::ofstream(cfg) << "backend: {plugin: fake}\ninput: {plugin: scripted_input}\nrobot: {urdf: " << HAPTEL_URDF
+                     << "}\n";
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
@@ -250,7 +261,8 @@ void interrupt_a_run(int signal_number, int expected_exit) {
     _exit(127);
   }
   // wait until the run is logging, then interrupt it
-  for (int i = 0; i < 200 && !fs::exists(out / "log.csv"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  for (int i = 0; i < 200 && !fs::exists(out / "log.csv"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_EQ(kill(child, signal_number), 0);
   int status = 0;

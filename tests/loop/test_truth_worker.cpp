@@ -44,7 +44,8 @@ haptel_true_contact sim_contact(const std::string& link, const Eigen::Vector3d& 
 }
 
 // NaN-aware equality of the ground truth's columns (gt_arm .. gt_dist).
-void expect_same_truth_columns(const haptel::log::LogRow& got, const haptel::log::LogRow& want, const std::string& where) {
+void expect_same_truth_columns(const haptel::log::LogRow& got, const haptel::log::LogRow& want,
+                               const std::string& where) {
   for (int c = col::gt_arm; c <= col::gt_dist; ++c) {
     if (std::isnan(want[c])) {
       EXPECT_TRUE(std::isnan(got[c])) << where << " column " << c;
@@ -78,10 +79,12 @@ TEST_P(TruthWorkerPaths, SameResultsAsTheGroundTruthComputedDirectly) {
     std::vector<haptel_true_contact> contacts;
     if (n % 3 == 0)  // a force on a random link, as the simulation reports one
       contacts.push_back(sim_contact(links[1 + static_cast<std::size_t>(n / 3) % (links.size() - 1)],
-                                     Eigen::Vector3d(0.3, 0.1, 0.4), Eigen::Vector3d(around(rng), around(rng), 1.0) * 20.0));
+                                     Eigen::Vector3d(0.3, 0.1, 0.4),
+                                     Eigen::Vector3d(around(rng), around(rng), 1.0) * 20.0));
     // The target moves every 50 jobs (a carried ball); the worker must apply it before the job's query.
-    const Eigen::Vector3d target_p_B = n % 50 == 49 ? Eigen::Vector3d(0.45 + 0.001 * n, 0.1, 0.2)
-                                                    : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    const Eigen::Vector3d target_p_B = n % 50 == 49
+                                           ? Eigen::Vector3d(0.45 + 0.001 * n, 0.1, 0.2)
+                                           : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 
     haptel::log::LogRow got, want;
     got.clear();
@@ -129,7 +132,8 @@ TEST(TruthWorker, RefusesASecondJobAndMoreContactsThanItHasRoomFor) {
   row.clear();
   const Vector6 q = Vector6::Zero();
   const Eigen::Vector3d no_target = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  std::vector<haptel_true_contact> three(3, sim_contact("forearm_link", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()));
+  std::vector<haptel_true_contact> three(
+      3, sim_contact("forearm_link", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()));
   EXPECT_THROW(worker.post(q, three, no_target, row), std::length_error);
   worker.post(q, {}, no_target, row);
   EXPECT_THROW(worker.post(q, {}, no_target, row), std::logic_error);

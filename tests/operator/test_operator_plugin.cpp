@@ -2,16 +2,16 @@
 // truth, the log or the estimator), and what it does is the same with the ground truth switched off.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <unistd.h>
 #include <fstream>
 #include <set>
 #include <sstream>
 
-#include "log_table.hpp"
 #include "file_text.hpp"
+#include "log_table.hpp"
 #include "run_command.hpp"
 
 namespace fs = std::filesystem;
@@ -30,8 +30,8 @@ TEST(OperatorPlugin, LinksNothingButTheCAndCxxRuntimes) {
   const auto r = haptel_test::run_command(std::string("objdump -p ") + HAPTEL_OPERATOR_SO + " | grep NEEDED");
   ASSERT_EQ(r.code, 0) << r.out;
   // The C and C++ runtimes, and a sanitizer build's own runtimes.
-  const std::set<std::string> allowed = {"libstdc++.so.6", "libm.so.6", "libgcc_s.so.1", "libc.so.6",
-                                         "libasan.so.8", "libubsan.so.1", "libtsan.so.2"};
+  const std::set<std::string> allowed = {"libstdc++.so.6", "libm.so.6",     "libgcc_s.so.1", "libc.so.6",
+                                         "libasan.so.8",   "libubsan.so.1", "libtsan.so.2"};
   std::istringstream lines(r.out);
   std::string word, lib;
   int n = 0;

@@ -3,10 +3,10 @@
 // trials.csv and stats.json; `haptel study report` prints the table.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "file_text.hpp"
 #include "run_command.hpp"
@@ -29,7 +29,8 @@ TEST(StudyCli, ASmallStudyRunsWholeAndInFourShardsThatMergeToTheSame) {
   ASSERT_EQ(whole.code, 0) << whole.out;
   EXPECT_NE(whole.out.find("8 trials in"), std::string::npos) << whole.out;
   EXPECT_NE(whole.out.find("logical cores"), std::string::npos) << "the machine is noted: " << whole.out;
-  for (const char* f : {"trials.csv", "stats.json", "stats.md", "fig9.svg", "fig9.png", "fig10.svg", "fig10.png", "study.json"})
+  for (const char* f :
+       {"trials.csv", "stats.json", "stats.md", "fig9.svg", "fig9.png", "fig10.svg", "fig10.png", "study.json"})
     EXPECT_TRUE(fs::exists(root / "whole" / f)) << f;
   const auto trials = haptel::study::read_trials_csv((root / "whole" / "trials.csv").string());
   ASSERT_EQ(trials.size(), 8u);
@@ -41,16 +42,19 @@ TEST(StudyCli, ASmallStudyRunsWholeAndInFourShardsThatMergeToTheSame) {
   }
   std::string shards;
   for (int k = 1; k <= 4; ++k) {
-    const auto shard = haptel_test::run_command(exe + " study run " + kStudy + kSmall + " --shard " + std::to_string(k) +
-                                                "/4 --out " + (root / ("s" + std::to_string(k))).string() + " 2>&1");
+    const auto shard =
+        haptel_test::run_command(exe + " study run " + kStudy + kSmall + " --shard " + std::to_string(k) + "/4 --out " +
+                                 (root / ("s" + std::to_string(k))).string() + " 2>&1");
     ASSERT_EQ(shard.code, 0) << shard.out;
     shards += " " + (root / ("s" + std::to_string(k))).string();
   }
   const auto merged =
       haptel_test::run_command(exe + " study merge" + shards + " --out " + (root / "merged").string() + " 2>&1");
   ASSERT_EQ(merged.code, 0) << merged.out;
-  EXPECT_EQ(haptel_test::file_text(root / "merged" / "trials.csv"), haptel_test::file_text(root / "whole" / "trials.csv"));
-  EXPECT_EQ(haptel_test::file_text(root / "merged" / "stats.json"), haptel_test::file_text(root / "whole" / "stats.json"));
+  EXPECT_EQ(haptel_test::file_text(root / "merged" / "trials.csv"),
+            haptel_test::file_text(root / "whole" / "trials.csv"));
+  EXPECT_EQ(haptel_test::file_text(root / "merged" / "stats.json"),
+            haptel_test::file_text(root / "whole" / "stats.json"));
   const auto report = haptel_test::run_command(exe + " study report " + (root / "merged").string() + " 2>&1");
   ASSERT_EQ(report.code, 0) << report.out;
   EXPECT_NE(report.out.find("SW"), std::string::npos) << report.out;

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <map>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "study/study_spec.hpp"
@@ -84,7 +84,8 @@ TEST(StudyDesign, TheSamePersonInEveryConditionAndWNDifferOnlyInTheFramesDeliver
 TEST(StudyDesign, AStudyFileErrorNamesTheFileAndLine) {
   const fs::path p = fs::temp_directory_path() / "haptel_bad_study.yaml";
   {
-    std::ofstream(p) << "name: x\ntrial_config: " << HAPTEL_SOURCE_DIR << "/assets/configs/study_trial.yaml\nsubjects: 0\n";
+    std::ofstream(p) << "name: x\ntrial_config: " << HAPTEL_SOURCE_DIR
+                     << "/assets/configs/study_trial.yaml\nsubjects: 0\n";
   }
   try {
     st::load_study(p.string(), std::string(HAPTEL_SOURCE_DIR) + "/assets");
@@ -99,7 +100,8 @@ TEST(TrialsCsv, ReadsBackWhatItWrote) {
   st::TrialRecord r;
   r.subject = 3, r.order = 7, r.feedback = "N", r.environment = "hard", r.target = "B", r.repetition = 2, r.seed = 99;
   r.outcome = "protective_stop", r.stop_cause = "joint 2 torque 45.1 N·m > 42, \"external\"";
-  r.max_tau_k_norm = 12.5, r.max_f_w_norm = 31.25, r.true_max_tau_k_norm = 11, r.gt_arm_contacts = 2, r.gt_hand_contacts = 5;
+  r.max_tau_k_norm = 12.5, r.max_f_w_norm = 31.25, r.true_max_tau_k_norm = 11, r.gt_arm_contacts = 2,
+  r.gt_hand_contacts = 5;
   r.dir = "trials/s03/007_HN_B_r2";
   const fs::path p = fs::temp_directory_path() / "haptel_trials_rt.csv";
   st::write_trials_csv(p.string(), {r});

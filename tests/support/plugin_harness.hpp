@@ -114,7 +114,8 @@ inline std::string handshake_refusal(const haptel_descriptor* d, int32_t kind) {
         return "a required function is NULL in the haptic vtable";
       return "";
     }
-    default: return "unknown plug-in kind " + std::to_string(kind);
+    default:
+      return "unknown plug-in kind " + std::to_string(kind);
   }
 }
 

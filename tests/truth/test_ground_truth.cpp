@@ -202,7 +202,8 @@ TEST(GroundTruth, BothChannels) {
 TEST(GroundTruth, GapOfTwoMillimetresWithEpsilonOneIsNoContact) {
   Fixture f;
   const Isometry3d T_B_F = f.poses[static_cast<std::size_t>(f.forearm)];
-  const std::vector<SceneShape> scene = {table(), box("block", Vector3d(0.05, 0.02, 0.05), forearm_box_pose(T_B_F, 0.002))};
+  const std::vector<SceneShape> scene = {table(),
+                                         box("block", Vector3d(0.05, 0.02, 0.05), forearm_box_pose(T_B_F, 0.002))};
   auto gt = f.truth(scene, 0.001);
   haptel::log::LogRow row;
   row.clear();
@@ -355,9 +356,9 @@ std::unique_ptr<ContactWorld> capsule_world(const CapsuleCase& k, double eps, Is
   haptel::truth::WorldOptions opt;
   opt.epsilon = eps;
   opt.distance_cutoff = 0.5;
-  return std::make_unique<ContactWorld>(std::vector<RobotShape>{cap},
-                                        std::vector<SceneShape>{box("slab", Vector3d(1, 1, 0.1), translation(Vector3d(0, 0, -0.05)))},
-                                        1, opt);
+  return std::make_unique<ContactWorld>(
+      std::vector<RobotShape>{cap},
+      std::vector<SceneShape>{box("slab", Vector3d(1, 1, 0.1), translation(Vector3d(0, 0, -0.05)))}, 1, opt);
 }
 
 }  // namespace

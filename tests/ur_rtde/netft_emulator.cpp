@@ -27,7 +27,8 @@ int bind_loopback(int type, uint16_t* port) {
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) throw std::runtime_error("netft emulator: bind failed");
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
+    throw std::runtime_error("netft emulator: bind failed");
   if (type == SOCK_STREAM && ::listen(fd, 4) != 0) throw std::runtime_error("netft emulator: listen failed");
   socklen_t len = sizeof a;
   getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
@@ -63,7 +64,8 @@ void NetftEmulator::run() {
     }
     pollfd fds[2] = {{udp_, POLLIN, 0}, {http_, POLLIN, 0}};
     const auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(next - clock::now()).count();
-    timespec ts{static_cast<time_t>(std::max<int64_t>(0, wait) / 1000000000), static_cast<long>(std::max<int64_t>(0, wait) % 1000000000)};
+    timespec ts{static_cast<time_t>(std::max<int64_t>(0, wait) / 1000000000),
+                static_cast<long>(std::max<int64_t>(0, wait) % 1000000000)};
     ppoll(fds, 2, &ts, nullptr);
     std::lock_guard<std::mutex> lock(mutex_);
     if (fds[0].revents & POLLIN) {
@@ -110,10 +112,11 @@ void NetftEmulator::run() {
         snap_.last_http_request_line = req.substr(0, req.find("\r\n"));
         std::string reply;
         if (opt_.serve_xml && snap_.last_http_request_line.rfind("GET /netftapi2.xml HTTP/1.", 0) == 0) {
-          const std::string body = "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n<netft>\n<prodname>Net F/T emulator</prodname>\n"
-                                   "<setuserfilter>4</setuserfilter>\n<comrdtrate>1000</comrdtrate>\n<cfgcpf>" +
-                                   opt_.cfgcpf + "</cfgcpf>\n<cfgcpt>" + opt_.cfgcpt + "</cfgcpt>\n<scfgfu>" + opt_.force_unit +
-                                   "</scfgfu>\n<scfgtu>" + opt_.torque_unit + "</scfgtu>\n</netft>\n";
+          const std::string body =
+              "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n<netft>\n<prodname>Net F/T emulator</prodname>\n"
+              "<setuserfilter>4</setuserfilter>\n<comrdtrate>1000</comrdtrate>\n<cfgcpf>" +
+              opt_.cfgcpf + "</cfgcpf>\n<cfgcpt>" + opt_.cfgcpt + "</cfgcpt>\n<scfgfu>" + opt_.force_unit +
+              "</scfgfu>\n<scfgtu>" + opt_.torque_unit + "</scfgtu>\n</netft>\n";
           reply = "HTTP/1.1 200 OK\r\nContent-Type: text/xml\r\nContent-Length: " + std::to_string(body.size()) +
                   "\r\nConnection: close\r\n\r\n" + body;
         } else {
@@ -135,7 +138,8 @@ void NetftEmulator::run() {
         put32(rec, next_seq_);
         put32(rec + 4, ft_seq_);
         put32(rec + 8, status_);
-        for (int i = 0; i < 6; ++i) put32(rec + 12 + 4 * i, static_cast<uint32_t>(counts_[static_cast<std::size_t>(i)]));
+        for (int i = 0; i < 6; ++i)
+          put32(rec + 12 + 4 * i, static_cast<uint32_t>(counts_[static_cast<std::size_t>(i)]));
         sockaddr_in to{};
         std::memcpy(&to, peer_.data(), sizeof to);
         (void)::sendto(udp_, rec, sizeof rec, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);

@@ -16,8 +16,8 @@
 namespace haptel::ur_rtde::testing {
 
 struct NetftEmulatorOptions {
-  double rate_hz = 1000;              // records per second while streaming
-  uint32_t first_rdt_sequence = 1;    // of each new request
+  double rate_hz = 1000;            // records per second while streaming
+  uint32_t first_rdt_sequence = 1;  // of each new request
   std::string cfgcpf = "1000000", cfgcpt = "1000000", force_unit = "N", torque_unit = "Nm";
   bool serve_xml = true;
 };

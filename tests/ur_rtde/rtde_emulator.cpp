@@ -8,11 +8,11 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
-#include <cstdlib>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <optional>
@@ -37,7 +37,9 @@ void wdouble(std::vector<uint8_t>& b, double d) {
   std::memcpy(&v, &d, 8);
   for (int s = 56; s >= 0; s -= 8) b.push_back(static_cast<uint8_t>((v >> s) & 0xff));
 }
-uint32_t r32(const uint8_t* p) { return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | uint32_t{p[3]}; }
+uint32_t r32(const uint8_t* p) {
+  return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | uint32_t{p[3]};
+}
 double rdouble(const uint8_t* p) {
   uint64_t v = 0;
   for (int i = 0; i < 8; ++i) v = (v << 8) | p[i];
@@ -62,7 +64,8 @@ int listen_loopback(uint16_t* port) {
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   a.sin_port = 0;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(fd, 8) != 0) throw std::runtime_error("emulator: bind/listen failed");
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(fd, 8) != 0)
+    throw std::runtime_error("emulator: bind/listen failed");
   socklen_t len = sizeof a;
   getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
   *port = ntohs(a.sin_port);
@@ -97,11 +100,29 @@ std::optional<int> register_index(const std::string& name, const std::string& pr
 }
 
 // ---- URScript checks: what the controller's compiler would reject.
-const std::set<std::string> kUrScriptFunctions = {
-    "speedj", "stopj", "speedl", "stopl", "servoj", "movej", "movel", "sync", "sleep", "textmsg", "popup",
-    "read_input_integer_register", "read_input_float_register", "read_input_boolean_register",
-    "write_output_integer_register", "write_output_float_register", "write_output_boolean_register",
-    "rtde_set_watchdog", "get_actual_joint_positions", "get_actual_joint_speeds", "get_steptime", "norm", "abs"};
+const std::set<std::string> kUrScriptFunctions = {"speedj",
+                                                  "stopj",
+                                                  "speedl",
+                                                  "stopl",
+                                                  "servoj",
+                                                  "movej",
+                                                  "movel",
+                                                  "sync",
+                                                  "sleep",
+                                                  "textmsg",
+                                                  "popup",
+                                                  "read_input_integer_register",
+                                                  "read_input_float_register",
+                                                  "read_input_boolean_register",
+                                                  "write_output_integer_register",
+                                                  "write_output_float_register",
+                                                  "write_output_boolean_register",
+                                                  "rtde_set_watchdog",
+                                                  "get_actual_joint_positions",
+                                                  "get_actual_joint_speeds",
+                                                  "get_steptime",
+                                                  "norm",
+                                                  "abs"};
 
 std::string strip_comment(const std::string& line) {
   bool quoted = false;
@@ -155,7 +176,8 @@ std::string lint_urscript(const std::string& text) {
     while (std::getline(ss, l)) lines.push_back(l);
   }
   if (text.empty() || text.back() != '\n') return "the program does not end with a newline";
-  if (lines.empty() || !(lines.front().rfind("def ", 0) == 0 || lines.front().rfind("sec ", 0) == 0)) return "first line is not 'def'/'sec' in column 0";
+  if (lines.empty() || !(lines.front().rfind("def ", 0) == 0 || lines.front().rfind("sec ", 0) == 0))
+    return "first line is not 'def'/'sec' in column 0";
   if (lines.back() != "end") return "last line is not 'end' in column 0";
   std::set<std::string> defined;
   int depth = 0;
@@ -163,10 +185,13 @@ std::string lint_urscript(const std::string& text) {
     const std::string raw = lines[i];
     const std::string code = trim(strip_comment(raw));
     if (code.empty()) continue;
-    if (i > 0 && i + 1 < lines.size() && !(raw[0] == ' ' || raw[0] == '\t')) return "line " + std::to_string(i + 1) + " of the body is not indented";
+    if (i > 0 && i + 1 < lines.size() && !(raw[0] == ' ' || raw[0] == '\t'))
+      return "line " + std::to_string(i + 1) + " of the body is not indented";
     const auto first = code.substr(0, code.find_first_of(" (:"));
-    const bool opener = first == "def" || first == "sec" || first == "thread" || first == "while" || first == "if" || first == "for";
-    if ((opener || first == "elif" || first == "else") && code.back() != ':') return "line " + std::to_string(i + 1) + ": block header without ':'";
+    const bool opener =
+        first == "def" || first == "sec" || first == "thread" || first == "while" || first == "if" || first == "for";
+    if ((opener || first == "elif" || first == "else") && code.back() != ':')
+      return "line " + std::to_string(i + 1) + ": block header without ':'";
     if (first == "def" || first == "sec" || first == "thread") {
       const auto names = called_names(code.substr(first.size()));
       if (!names.empty()) defined.insert(names.front());
@@ -179,14 +204,17 @@ std::string lint_urscript(const std::string& text) {
     std::string unquoted;
     bool quoted = false;
     for (char c : code) {
-      if (c == '"') quoted = !quoted;
-      else if (!quoted) unquoted += c;
+      if (c == '"')
+        quoted = !quoted;
+      else if (!quoted)
+        unquoted += c;
     }
     for (const std::string& name : called_names(unquoted)) {
-      if (name == "def" || name == "sec" || name == "thread" || name == "if" || name == "elif" || name == "while" || name == "and" ||
-          name == "or" || name == "not")
+      if (name == "def" || name == "sec" || name == "thread" || name == "if" || name == "elif" || name == "while" ||
+          name == "and" || name == "or" || name == "not")
         continue;
-      if (!kUrScriptFunctions.count(name) && !defined.count(name)) return "line " + std::to_string(i + 1) + ": unknown function '" + name + "'";
+      if (!kUrScriptFunctions.count(name) && !defined.count(name))
+        return "line " + std::to_string(i + 1) + ": unknown function '" + name + "'";
     }
   }
   if (depth != 0) return "unbalanced blocks (" + std::to_string(depth) + " not closed)";
@@ -203,7 +231,9 @@ std::map<std::string, double> top_level_constants(const std::string& text) {
     const std::size_t eq = l.find(" = ");
     if (eq == std::string::npos) continue;
     const std::string name = l.substr(2, eq - 2);
-    if (name.empty() || !std::all_of(name.begin(), name.end(), [](char ch) { return std::islower(static_cast<unsigned char>(ch)) || ch == '_'; })) continue;
+    if (name.empty() || !std::all_of(name.begin(), name.end(),
+                                     [](char ch) { return std::islower(static_cast<unsigned char>(ch)) || ch == '_'; }))
+      continue;
     if (const auto v = number(l.substr(eq + 3))) c[name] = *v;
   }
   return c;
@@ -264,18 +294,20 @@ struct RtdeEmulator::Impl {
   RtdeSnapshot snap;  // the observable record, updated in place
   double dt = 0.008;
   double time_s() const { return opt.boot_time_s + static_cast<double>(tick_count) * dt; }
-  bool upper() const { return opt.major > 5 || (opt.major == 5 && opt.minor >= 3) || (opt.major == 3 && opt.minor >= 9); }
+  bool upper() const {
+    return opt.major > 5 || (opt.major == 5 && opt.minor >= 3) || (opt.major == 3 && opt.minor >= 9);
+  }
   int max_reg() const { return upper() ? 47 : 23; }
 
   void error(const std::string& e) { snap.protocol_errors.push_back(e); }
 
   std::string output_type(const std::string& n) const {
     static const std::map<std::string, std::string> kTypes = {
-        {"timestamp", "DOUBLE"},          {"actual_q", "VECTOR6D"},       {"actual_qd", "VECTOR6D"},
-        {"actual_current", "VECTOR6D"},   {"target_q", "VECTOR6D"},       {"target_qd", "VECTOR6D"},
-        {"target_current", "VECTOR6D"},   {"actual_TCP_pose", "VECTOR6D"}, {"actual_TCP_force", "VECTOR6D"},
-        {"robot_mode", "INT32"},          {"safety_mode", "INT32"},       {"runtime_state", "UINT32"},
-        {"joint_mode", "VECTOR6INT32"},   {"speed_scaling", "DOUBLE"},    {"robot_status_bits", "UINT32"},
+        {"timestamp", "DOUBLE"},         {"actual_q", "VECTOR6D"},        {"actual_qd", "VECTOR6D"},
+        {"actual_current", "VECTOR6D"},  {"target_q", "VECTOR6D"},        {"target_qd", "VECTOR6D"},
+        {"target_current", "VECTOR6D"},  {"actual_TCP_pose", "VECTOR6D"}, {"actual_TCP_force", "VECTOR6D"},
+        {"robot_mode", "INT32"},         {"safety_mode", "INT32"},        {"runtime_state", "UINT32"},
+        {"joint_mode", "VECTOR6INT32"},  {"speed_scaling", "DOUBLE"},     {"robot_status_bits", "UINT32"},
         {"safety_status_bits", "UINT32"}};
     if (auto it = kTypes.find(n); it != kTypes.end()) return it->second;
     if (register_index(n, "output_int_register_", max_reg())) return "INT32";
@@ -291,9 +323,9 @@ struct RtdeEmulator::Impl {
     return "NOT_FOUND";
   }
   uint32_t runtime_state() const {
-    if (!program) return 1;                    // stopped
-    if (paused_by_safety) return 4;            // paused
-    return 2;                                  // playing
+    if (!program) return 1;          // stopped
+    if (paused_by_safety) return 4;  // paused
+    return 2;                        // playing
   }
 
   void close_client() {
@@ -343,7 +375,8 @@ struct RtdeEmulator::Impl {
           snap.requested_frequency = frequency;
           at = 8;
           if (frequency == 0) frequency = max_f;
-          if (!(frequency > 0 && frequency <= max_f)) error("O frequency " + std::to_string(frequency) + " outside (0, max]");
+          if (!(frequency > 0 && frequency <= max_f))
+            error("O frequency " + std::to_string(frequency) + " outside (0, max]");
         } else {
           frequency = max_f;
           snap.requested_frequency = -1;
@@ -384,7 +417,8 @@ struct RtdeEmulator::Impl {
         return;
       }
       case 'S': {
-        const bool ok = !outputs.empty() && std::none_of(outputs.begin(), outputs.end(), [](auto& f) { return f.second == "NOT_FOUND"; });
+        const bool ok = !outputs.empty() &&
+                        std::none_of(outputs.begin(), outputs.end(), [](auto& f) { return f.second == "NOT_FOUND"; });
         started = ok;
         snap.streaming = ok;
         send_bytes(client, frame('S', {static_cast<uint8_t>(ok ? 1 : 0)}));
@@ -402,19 +436,24 @@ struct RtdeEmulator::Impl {
         if (it == inputs.end()) return error("U for unknown input recipe " + std::to_string(p[0]));
         std::size_t need = 1;
         for (const auto& f : it->second.fields) need += f.second == "INT32" || f.second == "UINT32" ? 4 : 8;
-        if (n != need) return error("U of " + std::to_string(n) + " payload bytes, recipe needs " + std::to_string(need));
+        if (n != need)
+          return error("U of " + std::to_string(n) + " payload bytes, recipe needs " + std::to_string(need));
         std::size_t at = 1;
         for (const auto& [name, t] : it->second.fields) {
-          if (auto i = register_index(name, "input_int_register_", 47)) in_int[static_cast<std::size_t>(*i)] = static_cast<int32_t>(r32(p + at));
-          if (auto i = register_index(name, "input_double_register_", 47)) in_double[static_cast<std::size_t>(*i)] = rdouble(p + at);
+          if (auto i = register_index(name, "input_int_register_", 47))
+            in_int[static_cast<std::size_t>(*i)] = static_cast<int32_t>(r32(p + at));
+          if (auto i = register_index(name, "input_double_register_", 47))
+            in_double[static_cast<std::size_t>(*i)] = rdouble(p + at);
           input_update_time[name] = time_s();
           at += t == "INT32" || t == "UINT32" ? 4 : 8;
         }
         refresh_snapshot();  // registers are observable as soon as they are written
         return;
       }
-      case 'M': return;  // a client may send text messages; nothing to do
-      default: error(std::string("unknown package type '") + type + "'");
+      case 'M':
+        return;  // a client may send text messages; nothing to do
+      default:
+        error(std::string("unknown package type '") + type + "'");
     }
   }
 
@@ -467,7 +506,8 @@ struct RtdeEmulator::Impl {
     if (rp.lint_error.empty() && wd_reg >= 0 && c.count("session") && c.count("accel") && c.count("stop_accel") &&
         c.count("step") && c.count("command_timeout")) {
       rp.kind = "haptel";
-    } else if (rp.lint_error.empty() && text.find("stopj(") != std::string::npos && text.find("while") == std::string::npos) {
+    } else if (rp.lint_error.empty() && text.find("stopj(") != std::string::npos &&
+               text.find("while") == std::string::npos) {
       rp.kind = "stop";
     } else {
       rp.kind = "other";
@@ -510,7 +550,8 @@ struct RtdeEmulator::Impl {
     const ssize_t k = ::recv(sc.fd, buf, sizeof buf, MSG_DONTWAIT);
     if (k <= 0) {
       if (k < 0 && (errno == EAGAIN || errno == EINTR)) return;
-      if (!trim(sc.text).empty()) error("script connection closed with an incomplete program: " + sc.text.substr(0, 60));
+      if (!trim(sc.text).empty())
+        error("script connection closed with an incomplete program: " + sc.text.substr(0, 60));
       ::close(sc.fd);
       sc.fd = -1;
       return;
@@ -535,7 +576,8 @@ struct RtdeEmulator::Impl {
   // speedj / stopj: accelerate towards `goal` at `a` on the leading axis, the others scaled to arrive together.
   void approach(const std::array<double, 6>& goal, double a) {
     double lead = 0;
-    for (int i = 0; i < 6; ++i) lead = std::max(lead, std::fabs(goal[static_cast<std::size_t>(i)] - qd[static_cast<std::size_t>(i)]));
+    for (int i = 0; i < 6; ++i)
+      lead = std::max(lead, std::fabs(goal[static_cast<std::size_t>(i)] - qd[static_cast<std::size_t>(i)]));
     const double k = lead <= a * dt ? 1.0 : a * dt / lead;
     for (std::size_t i = 0; i < 6; ++i) {
       const double before = qd[i];
@@ -621,19 +663,32 @@ struct RtdeEmulator::Impl {
       auto vec = [&](const std::array<double, 6>& v) {
         for (double x : v) wdouble(b, x);
       };
-      if (name == "timestamp") wdouble(b, time_s());
-      else if (name == "actual_q" || name == "target_q") vec(q);
-      else if (name == "actual_qd") vec(qd);
-      else if (name == "target_qd") vec(target);
-      else if (name == "actual_current" || name == "target_current") vec(current);
-      else if (name == "robot_mode") w32(b, static_cast<uint32_t>(robot_mode));
-      else if (name == "safety_mode") w32(b, static_cast<uint32_t>(safety_mode));
-      else if (name == "runtime_state") w32(b, runtime_state());
-      else if (auto i = register_index(name, "output_int_register_", 47)) w32(b, static_cast<uint32_t>(out_int[static_cast<std::size_t>(*i)]));
-      else if (type == "DOUBLE") wdouble(b, 0.0);
-      else if (type == "VECTOR6D") vec({});
-      else if (type == "VECTOR6INT32") for (int j = 0; j < 6; ++j) w32(b, 253);
-      else w32(b, 0);
+      if (name == "timestamp")
+        wdouble(b, time_s());
+      else if (name == "actual_q" || name == "target_q")
+        vec(q);
+      else if (name == "actual_qd")
+        vec(qd);
+      else if (name == "target_qd")
+        vec(target);
+      else if (name == "actual_current" || name == "target_current")
+        vec(current);
+      else if (name == "robot_mode")
+        w32(b, static_cast<uint32_t>(robot_mode));
+      else if (name == "safety_mode")
+        w32(b, static_cast<uint32_t>(safety_mode));
+      else if (name == "runtime_state")
+        w32(b, runtime_state());
+      else if (auto i = register_index(name, "output_int_register_", 47))
+        w32(b, static_cast<uint32_t>(out_int[static_cast<std::size_t>(*i)]));
+      else if (type == "DOUBLE")
+        wdouble(b, 0.0);
+      else if (type == "VECTOR6D")
+        vec({});
+      else if (type == "VECTOR6INT32")
+        for (int j = 0; j < 6; ++j) w32(b, 253);
+      else
+        w32(b, 0);
     }
     send_bytes(client, frame('U', b));
     ++snap.data_packages_sent;
@@ -697,7 +752,8 @@ void RtdeEmulator::run() {
       for (const auto& sc : impl_->script_clients) fds.push_back({sc.fd, POLLIN, 0});
     }
     const auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(next_tick - clock::now()).count();
-    timespec ts{static_cast<time_t>(std::max<int64_t>(0, wait) / 1000000000), static_cast<long>(std::max<int64_t>(0, wait) % 1000000000)};
+    timespec ts{static_cast<time_t>(std::max<int64_t>(0, wait) / 1000000000),
+                static_cast<long>(std::max<int64_t>(0, wait) % 1000000000)};
     ppoll(fds.data(), fds.size(), &ts, nullptr);
     std::lock_guard<std::mutex> lock(mutex_);
     Impl& m = *impl_;
@@ -730,8 +786,9 @@ void RtdeEmulator::run() {
       if (fds[i].revents & (POLLIN | POLLHUP | POLLERR))
         for (auto& sc : m.script_clients)
           if (sc.fd == fds[i].fd) m.read_script(sc);
-    m.script_clients.erase(std::remove_if(m.script_clients.begin(), m.script_clients.end(), [](const auto& sc) { return sc.fd < 0; }),
-                           m.script_clients.end());
+    m.script_clients.erase(
+        std::remove_if(m.script_clients.begin(), m.script_clients.end(), [](const auto& sc) { return sc.fd < 0; }),
+        m.script_clients.end());
     if (m.drop) {
       m.drop = false;
       m.close_client();
@@ -763,7 +820,8 @@ bool RtdeEmulator::wait_for(const std::function<bool(const RtdeSnapshot&)>& pred
   return true;
 }
 
-void RtdeEmulator::freeze_joints(const std::array<double, 6>& q, const std::array<double, 6>& qd, const std::array<double, 6>& current_A) {
+void RtdeEmulator::freeze_joints(const std::array<double, 6>& q, const std::array<double, 6>& qd,
+                                 const std::array<double, 6>& current_A) {
   std::lock_guard<std::mutex> lock(mutex_);
   impl_->frozen = true;
   impl_->q = q;

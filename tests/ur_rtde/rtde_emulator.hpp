@@ -23,15 +23,15 @@ namespace haptel::ur_rtde::testing {
 
 struct RtdeEmulatorOptions {
   uint32_t major = 3, minor = 15, bugfix = 7, build = 106331;  // a CB3 UR5 (125 Hz, registers 0..47)
-  bool accept_v2 = true;                  // false: refuses version 2, accepts 1
+  bool accept_v2 = true;                                       // false: refuses version 2, accepts 1
   uint8_t output_recipe_id = 1;
-  uint8_t first_input_recipe_id = 3;      // not 1, so a client that assumes ids is caught
-  std::vector<std::string> in_use;        // input names another client owns: answered IN_USE
+  uint8_t first_input_recipe_id = 3;  // not 1, so a client that assumes ids is caught
+  std::vector<std::string> in_use;    // input names another client owns: answered IN_USE
   std::array<double, 6> q0{0.1, -1.5, 1.4, -1.2, -1.57, 0.3};
   std::array<double, 6> current_A{0.25, -1.5, 0.75, 0.125, -0.0625, 0.03125};
-  double boot_time_s = 4321.0;            // the first package's timestamp
-  int32_t robot_mode = 7;                 // running
-  int32_t safety_mode = 1;                // normal
+  double boot_time_s = 4321.0;  // the first package's timestamp
+  int32_t robot_mode = 7;       // running
+  int32_t safety_mode = 1;      // normal
 };
 
 struct ReceivedProgram {
@@ -41,7 +41,7 @@ struct ReceivedProgram {
 };
 
 struct RtdeSnapshot {
-  std::vector<std::string> requests;  // every non-data package the client sent, e.g. "V2", "v", "O", "I", "S"
+  std::vector<std::string> requests;            // every non-data package the client sent, e.g. "V2", "v", "O", "I", "S"
   std::vector<std::vector<uint8_t>> raw_setup;  // the bytes of each of those packages, header included
   int protocol = 0;
   double requested_frequency = -1;  // -1: v1 (none sent)
@@ -60,7 +60,8 @@ struct RtdeSnapshot {
   std::array<int32_t, 48> out_int{};
   bool program_running = false;
   std::string program_kind;  // of the last program started
-  std::string program_end;   // why the last one ended: "stop command", "command timeout", "rtde watchdog", "replaced", "done"
+  std::string
+      program_end;  // why the last one ended: "stop command", "command timeout", "rtde watchdog", "replaced", "done"
   std::vector<std::string> program_ends;  // every ended program, "<kind>: <why>", in order
 };
 
@@ -80,7 +81,8 @@ class RtdeEmulator {
   bool wait_for(const std::function<bool(const RtdeSnapshot&)>& pred, double timeout_s) const;
 
   // Publishes exactly these joint values and stops integrating (for exact decoding tests).
-  void freeze_joints(const std::array<double, 6>& q, const std::array<double, 6>& qd, const std::array<double, 6>& current_A);
+  void freeze_joints(const std::array<double, 6>& q, const std::array<double, 6>& qd,
+                     const std::array<double, 6>& current_A);
   void inject_protective_stop();
   void set_robot_mode(int32_t mode);
   void drop_connection();          // closes the RTDE socket as a controller that went away would

@@ -75,7 +75,9 @@ TEST(UrRtdeNetft, ParametersGiveTheCalibrationWhenTheXmlIsNotRead) {
   RtdeEmulator robot;
   NetftEmulator box;
   box.set_counts({1000000, -250000, 0, 500000, 0, -1});
-  UrRtdePlugin p(params_for(robot, box, {{"ft_read_calibration", "false"}, {"ft_counts_per_force", "500000"}, {"ft_counts_per_torque", "250000"}}));
+  UrRtdePlugin p(params_for(
+      robot, box,
+      {{"ft_read_calibration", "false"}, {"ft_counts_per_force", "500000"}, {"ft_counts_per_torque", "250000"}}));
   ASSERT_EQ(p.configure(), HAPTEL_OK) << p.error();
   const std::array<double, 6> want{2.0, -0.5, 0.0, 2.0, 0.0, -4e-6};
   expect_wrench(read_until_wrench(p, want, 1e-12), want, 1e-12);
@@ -125,7 +127,8 @@ TEST(UrRtdeNetft, SequenceWrapAroundIsNoLoss) {
   NetftEmulator box(o);
   UrRtdePlugin p(params_for(robot, box));
   ASSERT_EQ(p.configure(), HAPTEL_OK) << p.error();
-  ASSERT_TRUE(box.wait_for([](const NetftSnapshot& s) { return s.last_rdt_sequence > 8 && s.last_rdt_sequence < 0x1000; }, 2.0));
+  ASSERT_TRUE(box.wait_for(
+      [](const NetftSnapshot& s) { return s.last_rdt_sequence > 8 && s.last_rdt_sequence < 0x1000; }, 2.0));
   for (int i = 0; i < 5; ++i) p.read_ok();
   EXPECT_FALSE(p.logged("records lost"));
 }
@@ -189,7 +192,8 @@ TEST(UrRtdeNetft, DestroySendsStopStreaming) {
     p.read_ok();
   }
   const std::array<uint8_t, 8> stop{0x12, 0x34, 0x00, 0x00, 0, 0, 0, 0};
-  EXPECT_TRUE(box.wait_for([&](const NetftSnapshot& s) { return !s.requests.empty() && s.requests.back() == stop; }, 1.0));
+  EXPECT_TRUE(
+      box.wait_for([&](const NetftSnapshot& s) { return !s.requests.empty() && s.requests.back() == stop; }, 1.0));
   EXPECT_FALSE(box.snapshot().streaming);
 }
 

@@ -89,10 +89,10 @@ TEST(UrRtdePlugin, DescriptorAndSchema) {
 // The emulator's URScript check must reject what a controller would, or "lint passed" means nothing.
 TEST(UrRtdeEmulator, RejectsProgramsAControllerWouldNotRun) {
   RtdeEmulator emu;
-  send_program(emu.script_port(), "def a():\n  read_input_int_register(24)\nend\n");           // no such function
-  send_program(emu.script_port(), "def b():\nstopj(2.0)\nend\n");                            // body not indented
-  send_program(emu.script_port(), "def c():\n  while True:\n    sync()\nend\n");           // while without end
-  send_program(emu.script_port(), "def d():\n  if True\n    sync()\n  end\nend\n");         // header without ':'
+  send_program(emu.script_port(), "def a():\n  read_input_int_register(24)\nend\n");    // no such function
+  send_program(emu.script_port(), "def b():\nstopj(2.0)\nend\n");                       // body not indented
+  send_program(emu.script_port(), "def c():\n  while True:\n    sync()\nend\n");        // while without end
+  send_program(emu.script_port(), "def d():\n  if True\n    sync()\n  end\nend\n");     // header without ':'
   send_program(emu.script_port(), "def e():\n  stopj(2.0)\n  textmsg(\"x(\")\nend\n");  // fine
   ASSERT_TRUE(emu.wait_for([](const RtdeSnapshot& s) { return s.programs.size() == 5; }, 2.0));
   const auto s = emu.snapshot();
@@ -138,12 +138,14 @@ TEST(UrRtdePlugin, HandshakeNegotiatesV2AndSetsUpTheRecipes) {
   EXPECT_EQ(s.requests, (std::vector<std::string>{"V2", "v", "O", "I", "S"}));
   EXPECT_EQ(s.protocol, 2);
   EXPECT_EQ(s.requested_frequency, 125.0);
-  EXPECT_EQ(s.output_names, (std::vector<std::string>{"timestamp", "actual_q", "actual_qd", "actual_current", "robot_mode", "safety_mode",
-                                                      "runtime_state", "output_int_register_24", "output_int_register_25",
-                                                      "output_int_register_26"}));
-  EXPECT_EQ(s.input_names, (std::vector<std::string>{"input_int_register_24", "input_int_register_25", "input_int_register_26",
-                                                     "input_double_register_24", "input_double_register_25", "input_double_register_26",
-                                                     "input_double_register_27", "input_double_register_28", "input_double_register_29"}));
+  EXPECT_EQ(s.output_names,
+            (std::vector<std::string>{"timestamp", "actual_q", "actual_qd", "actual_current", "robot_mode",
+                                      "safety_mode", "runtime_state", "output_int_register_24",
+                                      "output_int_register_25", "output_int_register_26"}));
+  EXPECT_EQ(s.input_names, (std::vector<std::string>{
+                               "input_int_register_24", "input_int_register_25", "input_int_register_26",
+                               "input_double_register_24", "input_double_register_25", "input_double_register_26",
+                               "input_double_register_27", "input_double_register_28", "input_double_register_29"}));
   // The bytes as protocols.md gives them: size incl. header, 'V', uint16 2; 'O' with float64 125 first.
   ASSERT_GE(s.raw_setup.size(), 3u);
   EXPECT_EQ(s.raw_setup[0], (std::vector<uint8_t>{0x00, 0x05, 0x56, 0x00, 0x02}));
@@ -151,7 +153,8 @@ TEST(UrRtdePlugin, HandshakeNegotiatesV2AndSetsUpTheRecipes) {
   ASSERT_GE(o.size(), 11u);
   EXPECT_EQ(static_cast<std::size_t>((o[0] << 8) | o[1]), o.size());
   EXPECT_EQ(o[2], 'O');
-  EXPECT_EQ(std::vector<uint8_t>(o.begin() + 3, o.begin() + 11), (std::vector<uint8_t>{0x40, 0x5F, 0x40, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(std::vector<uint8_t>(o.begin() + 3, o.begin() + 11),
+            (std::vector<uint8_t>{0x40, 0x5F, 0x40, 0, 0, 0, 0, 0}));
   EXPECT_TRUE(s.streaming);
 }
 
@@ -207,7 +210,8 @@ TEST(UrRtdePlugin, ALongBacklogIsParsedNotAnOverflow) {
   UrRtdePlugin p(params_for(emu, {{"read_timeout_s", "0.5"}}));
   ASSERT_EQ(p.configure(), HAPTEL_OK) << p.error();
   p.read_ok();
-  std::this_thread::sleep_for(std::chrono::milliseconds(2000));  // 180 kB: more than the client's 128 KiB buffer queues up
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(2000));  // 180 kB: more than the client's 128 KiB buffer queues up
   const double sent_up_to = emu.snapshot().time_s;
   const auto s = p.read_ok();
   EXPECT_GE(static_cast<double>(s.t_ns) * 1e-9, sent_up_to - 1e-6);
@@ -225,7 +229,7 @@ TEST(UrRtdePlugin, FallsBackToV1WhenV2IsRefused) {
   EXPECT_TRUE(s.protocol_errors.empty()) << s.protocol_errors.front();
   EXPECT_EQ(s.requests, (std::vector<std::string>{"V2", "V1", "v", "O", "I", "S"}));
   EXPECT_EQ(s.requested_frequency, -1);  // v1: no frequency in the output setup
-  const auto st = p.read_ok();  // v1 data packages have no recipe id: the fields start at byte 3
+  const auto st = p.read_ok();           // v1 data packages have no recipe id: the fields start at byte 3
   for (int i = 0; i < 6; ++i) EXPECT_EQ(st.q[i], q[static_cast<std::size_t>(i)]) << i;
   EXPECT_TRUE(p.logged("refused RTDE protocol version 2"));
 }
@@ -245,11 +249,13 @@ TEST(UrRtdePlugin, CommandsReachTheRegistersAndMoveTheJoints) {
   ASSERT_EQ(p.command(HAPTEL_CMD_JOINT_VELOCITY, kQd), HAPTEL_OK) << p.error();
   const int n = 30;
   const auto s = drive(p, kQd, n);
-  ASSERT_TRUE(emu.wait_for([&](const RtdeSnapshot& x) { return x.input_packages >= static_cast<uint64_t>(n + 2); }, 1.0));
+  ASSERT_TRUE(
+      emu.wait_for([&](const RtdeSnapshot& x) { return x.input_packages >= static_cast<uint64_t>(n + 2); }, 1.0));
   snap = emu.snapshot();
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(snap.in_double[static_cast<std::size_t>(24 + i)], kQd[static_cast<std::size_t>(i)]) << i;
-  EXPECT_EQ(snap.in_int[25], 2);       // velocity mode
-  EXPECT_EQ(snap.in_int[24], n + 1);   // one sequence step per command
+  for (int i = 0; i < 6; ++i)
+    EXPECT_EQ(snap.in_double[static_cast<std::size_t>(24 + i)], kQd[static_cast<std::size_t>(i)]) << i;
+  EXPECT_EQ(snap.in_int[25], 2);                 // velocity mode
+  EXPECT_EQ(snap.in_int[24], n + 1);             // one sequence step per command
   EXPECT_EQ(snap.in_int[26], snap.out_int[26]);  // the program's own session
   EXPECT_TRUE(snap.protocol_errors.empty()) << snap.protocol_errors.front();
 
@@ -329,7 +335,11 @@ TEST(UrRtdePlugin, ProtectiveStopIsReportedAndStopStillStops) {
   EXPECT_EQ(s.safety_mode, HAPTEL_SAFETY_PROTECTIVE_STOP);
   EXPECT_STREQ(s.safety_detail, "UR safety_mode 3 (protective stop)");
   p.stop();  // what the runtime does next
-  ASSERT_TRUE(emu.wait_for([](const RtdeSnapshot& x) { return x.in_int[25] == 3 && !x.programs.empty() && x.programs.back().kind == "stop"; }, 2.0));
+  ASSERT_TRUE(emu.wait_for(
+      [](const RtdeSnapshot& x) {
+        return x.in_int[25] == 3 && !x.programs.empty() && x.programs.back().kind == "stop";
+      },
+      2.0));
 }
 
 TEST(UrRtdePlugin, DroppedConnectionIsAnIoErrorAndStopUsesTheScriptPort) {
@@ -410,7 +420,7 @@ TEST(UrRtdePlugin, StopIsSafeInEveryStateAndIdempotent) {
   p.stop();
   p.stop();
   ASSERT_TRUE(emu.wait_for(at_rest, 2.0));
-  EXPECT_EQ(emu.snapshot().programs.size(), 2u);  // the control program and one stopj program
+  EXPECT_EQ(emu.snapshot().programs.size(), 2u);     // the control program and one stopj program
   EXPECT_EQ(p.command(HAPTEL_CMD_STOP), HAPTEL_OK);  // STOP stays accepted
 }
 
@@ -425,7 +435,8 @@ TEST(UrRtdePlugin, BadCommandsStopTheArm) {
   EXPECT_NE(p.error().find("joint 3"), std::string::npos) << p.error();
   ASSERT_TRUE(emu.wait_for(at_rest, 2.0));
   EXPECT_EQ(emu.snapshot().in_int[25], 3);  // stopped through the registers: STOP with zero velocities,
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(emu.snapshot().in_double[static_cast<std::size_t>(24 + i)], 0.0);  // 1.5 never sent
+  for (int i = 0; i < 6; ++i)
+    EXPECT_EQ(emu.snapshot().in_double[static_cast<std::size_t>(24 + i)], 0.0);  // 1.5 never sent
 
   UrRtdePlugin q(params_for(emu));
   start(q);

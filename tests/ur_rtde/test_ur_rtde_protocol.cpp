@@ -44,8 +44,10 @@ TEST(RtdeWire, SetupOutputsV2CarriesTheFrequencyAsBigEndianDouble) {
 
 TEST(RtdeWire, SetupOutputsV1HasNoFrequency) {
   // 3 + 18 bytes of "timestamp,actual_q" = 21 = 0x15
-  EXPECT_EQ(rtde::setup_outputs(1, 125.0, {"timestamp", "actual_q"}), cat(bytes({0x00, 0x15, 0x4F}), text("timestamp,actual_q")));
-  EXPECT_EQ(rtde::setup_inputs({"input_int_register_24"}), cat(bytes({0x00, 0x18, 0x49}), text("input_int_register_24")));
+  EXPECT_EQ(rtde::setup_outputs(1, 125.0, {"timestamp", "actual_q"}),
+            cat(bytes({0x00, 0x15, 0x4F}), text("timestamp,actual_q")));
+  EXPECT_EQ(rtde::setup_inputs({"input_int_register_24"}),
+            cat(bytes({0x00, 0x18, 0x49}), text("input_int_register_24")));
 }
 
 TEST(RtdeWire, NameListOver2048BytesIsRefused) {
@@ -87,11 +89,13 @@ TEST(RtdeWire, SetupRepliesWithAndWithoutRecipeId) {
 
 TEST(RtdeWire, RecipeSizeOfTheWorkedExampleIs388BytesPerPackage) {
   // protocols.md §1.2 "Worked size example": 384 payload bytes + recipe id + header = 388.
-  const std::vector<std::string> names = {"timestamp",       "actual_q",         "actual_qd",     "actual_current", "target_current",
-                                          "actual_TCP_pose", "actual_TCP_force", "target_moment", "joint_mode",     "robot_mode",
-                                          "safety_mode",     "safety_status",    "runtime_state"};
-  const std::vector<std::string> types = {"DOUBLE",   "VECTOR6D", "VECTOR6D",     "VECTOR6D", "VECTOR6D", "VECTOR6D", "VECTOR6D",
-                                          "VECTOR6D", "VECTOR6INT32", "INT32",    "INT32",    "INT32",    "UINT32"};
+  const std::vector<std::string> names = {"timestamp",      "actual_q",        "actual_qd",        "actual_current",
+                                          "target_current", "actual_TCP_pose", "actual_TCP_force", "target_moment",
+                                          "joint_mode",     "robot_mode",      "safety_mode",      "safety_status",
+                                          "runtime_state"};
+  const std::vector<std::string> types = {"DOUBLE",   "VECTOR6D", "VECTOR6D", "VECTOR6D",     "VECTOR6D",
+                                          "VECTOR6D", "VECTOR6D", "VECTOR6D", "VECTOR6INT32", "INT32",
+                                          "INT32",    "INT32",    "UINT32"};
   const rtde::Recipe r(names, types);
   EXPECT_EQ(r.field_bytes() + 1 + rtde::kHeaderSize, 388u);
   EXPECT_EQ(r.fields()[9].offset, 8u + 7u * 48u + 24u);  // robot_mode after the vectors
@@ -158,7 +162,8 @@ TEST(RtdeWire, FrameBufferSplitsAStreamAtTheSizeField) {
 }
 
 TEST(RtdeWire, TextMessagesV2AndV1) {
-  const auto m2 = rtde::parse_text_message(cat(cat(bytes({5}), text("hello")), cat(cat(bytes({3}), text("URC")), bytes({1}))), 2);
+  const auto m2 =
+      rtde::parse_text_message(cat(cat(bytes({5}), text("hello")), cat(cat(bytes({3}), text("URC")), bytes({1}))), 2);
   EXPECT_EQ(m2.message, "hello");
   EXPECT_EQ(m2.source, "URC");
   EXPECT_EQ(m2.level, 1);
@@ -214,19 +219,20 @@ TEST(NetftWire, RequestIsHeaderCommandAndTheWholeSampleCount) {
   EXPECT_EQ(netft::request(netft::kStartRealtime, 0), (std::array<uint8_t, 8>{0x12, 0x34, 0x00, 0x02, 0, 0, 0, 0}));
   EXPECT_EQ(netft::request(netft::kStopStreaming, 0), (std::array<uint8_t, 8>{0x12, 0x34, 0x00, 0x00, 0, 0, 0, 0}));
   // all four bytes of the count (netft_utils writes the low half twice)
-  EXPECT_EQ(netft::request(netft::kStartRealtime, 0x01020304), (std::array<uint8_t, 8>{0x12, 0x34, 0x00, 0x02, 1, 2, 3, 4}));
+  EXPECT_EQ(netft::request(netft::kStartRealtime, 0x01020304),
+            (std::array<uint8_t, 8>{0x12, 0x34, 0x00, 0x02, 1, 2, 3, 4}));
 }
 
 TEST(NetftWire, RecordFieldsAtTheirOffsets) {
-  const Bytes r = bytes({0x00, 0x00, 0x00, 0x07,                          // rdt_sequence 7
-                         0x00, 0x00, 0x00, 0xFF,                          // ft_sequence 255
-                         0x80, 0x02, 0x00, 0x00,                          // status
-                         0x00, 0x0F, 0x42, 0x40,                          // Fx 1000000
-                         0xFF, 0xFF, 0xFF, 0xFF,                          // Fy -1
-                         0xFF, 0xD9, 0xDA, 0x60,                          // Fz -2500000
-                         0x00, 0x00, 0x00, 0x00,                          // Tx 0
-                         0x00, 0x00, 0x00, 0x7B,                          // Ty 123
-                         0xFF, 0xFF, 0xFF, 0x85});                        // Tz -123
+  const Bytes r = bytes({0x00, 0x00, 0x00, 0x07,    // rdt_sequence 7
+                         0x00, 0x00, 0x00, 0xFF,    // ft_sequence 255
+                         0x80, 0x02, 0x00, 0x00,    // status
+                         0x00, 0x0F, 0x42, 0x40,    // Fx 1000000
+                         0xFF, 0xFF, 0xFF, 0xFF,    // Fy -1
+                         0xFF, 0xD9, 0xDA, 0x60,    // Fz -2500000
+                         0x00, 0x00, 0x00, 0x00,    // Tx 0
+                         0x00, 0x00, 0x00, 0x7B,    // Ty 123
+                         0xFF, 0xFF, 0xFF, 0x85});  // Tz -123
   ASSERT_EQ(r.size(), netft::kRecordSize);
   const auto rec = netft::parse_record(r.data());
   EXPECT_EQ(rec.rdt_sequence, 7u);
@@ -241,7 +247,7 @@ TEST(NetftWire, SequenceTrackerCountsGapsAcrossTheWrap) {
   EXPECT_EQ(t.update(10, &lost), netft::SequenceTracker::Verdict::kFirst);
   EXPECT_EQ(t.update(11, &lost), netft::SequenceTracker::Verdict::kNext);
   EXPECT_EQ(t.update(15, &lost), netft::SequenceTracker::Verdict::kGap);
-  EXPECT_EQ(lost, 3u);  // 12, 13, 14
+  EXPECT_EQ(lost, 3u);                                                      // 12, 13, 14
   EXPECT_EQ(t.update(15, &lost), netft::SequenceTracker::Verdict::kStale);  // duplicate
   EXPECT_EQ(t.update(14, &lost), netft::SequenceTracker::Verdict::kStale);  // late
   EXPECT_EQ(t.lost_total(), 3u);
@@ -308,8 +314,10 @@ TEST(NetftCalibration, BadXmlNamesTheTag) {
     return std::string("no error");
   };
   EXPECT_NE(error_of("<cfgcpt>1</cfgcpt><scfgfu>N</scfgfu><scfgtu>Nm</scfgtu>").find("cfgcpf"), std::string::npos);
-  EXPECT_NE(error_of("<cfgcpf>-5</cfgcpf><cfgcpt>1</cfgcpt><scfgfu>N</scfgfu><scfgtu>Nm</scfgtu>").find("positive"), std::string::npos);
-  EXPECT_NE(error_of("<cfgcpf>1</cfgcpf><cfgcpt>1</cfgcpt><scfgfu>furlong</scfgfu><scfgtu>Nm</scfgtu>").find("furlong"), std::string::npos);
+  EXPECT_NE(error_of("<cfgcpf>-5</cfgcpf><cfgcpt>1</cfgcpt><scfgfu>N</scfgfu><scfgtu>Nm</scfgtu>").find("positive"),
+            std::string::npos);
+  EXPECT_NE(error_of("<cfgcpf>1</cfgcpf><cfgcpt>1</cfgcpt><scfgfu>furlong</scfgfu><scfgtu>Nm</scfgtu>").find("furlong"),
+            std::string::npos);
   EXPECT_NE(error_of("<cfgcpf>1</cfgcpf><cfgcpt>1</cfgcpt><scfgfu>N</scfgfu>").find("scfgtu"), std::string::npos);
 }
 

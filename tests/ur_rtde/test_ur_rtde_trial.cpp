@@ -44,8 +44,9 @@ TEST(UrRtdeTrial, ShippedRealRobotConfigRunsAgainstTheEmulators) {
     if (line.rfind("backend:", 0) == 0) {
       ++backend_lines;
       line = "backend: {plugin: ur_rtde, host: 127.0.0.1, rtde_port: " + std::to_string(robot.rtde_port()) +
-             ", script_port: " + std::to_string(robot.script_port()) + ", ft_host: 127.0.0.1, ft_port: " +
-             std::to_string(box.udp_port()) + ", ft_http_port: " + std::to_string(box.http_port()) + "}";
+             ", script_port: " + std::to_string(robot.script_port()) +
+             ", ft_host: 127.0.0.1, ft_port: " + std::to_string(box.udp_port()) +
+             ", ft_http_port: " + std::to_string(box.http_port()) + "}";
     }
     cfg << line << "\n";
   }
@@ -81,7 +82,7 @@ TEST(UrRtdeTrial, ShippedRealRobotConfigRunsAgainstTheEmulators) {
   EXPECT_GT(moved, 1e-3);
   const auto f = box.snapshot();
   ASSERT_FALSE(f.requests.empty());
-  EXPECT_EQ(f.requests.front()[3], 0x02);  // start streaming ...
+  EXPECT_EQ(f.requests.front()[3], 0x02);                                               // start streaming ...
   EXPECT_TRUE(box.wait_for([](const NetftSnapshot& x) { return !x.streaming; }, 1.0));  // ... and stopped at the end
   fs::remove_all(dir);
 }

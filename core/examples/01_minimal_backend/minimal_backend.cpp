@@ -19,7 +19,10 @@ class MinimalBackend final : public haptel::sdk::Backend {
     info.clock = HAPTEL_CLOCK_STEPPED;
     return HAPTEL_OK;
   }
-  haptel_status activate() override { active_ = true; return HAPTEL_OK; }
+  haptel_status activate() override {
+    active_ = true;
+    return HAPTEL_OK;
+  }
   haptel_status read_state(haptel_robot_state& s) override {
     s.n_joints = 6;
     for (int i = 0; i < 6; ++i) {

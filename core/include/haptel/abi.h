@@ -41,12 +41,12 @@ extern "C" {
 /* Result of every ABI call. Errors are values: the cycle never unwinds. */
 typedef enum haptel_status {
   HAPTEL_OK = 0,
-  HAPTEL_E_CONFIG = 1,   /* bad parameter or configuration */
-  HAPTEL_E_IO = 2,       /* device, socket, file or serial port error */
-  HAPTEL_E_TIMEOUT = 3,  /* no data within the allowed time */
-  HAPTEL_E_STATE = 4,    /* call not allowed in the current lifecycle state */
-  HAPTEL_E_FAULT = 5,    /* the robot reports a fault or protective stop */
-  HAPTEL_E_INTERNAL = 6  /* a bug in the plug-in, e.g. an exception caught at the boundary */
+  HAPTEL_E_CONFIG = 1,  /* bad parameter or configuration */
+  HAPTEL_E_IO = 2,      /* device, socket, file or serial port error */
+  HAPTEL_E_TIMEOUT = 3, /* no data within the allowed time */
+  HAPTEL_E_STATE = 4,   /* call not allowed in the current lifecycle state */
+  HAPTEL_E_FAULT = 5,   /* the robot reports a fault or protective stop */
+  HAPTEL_E_INTERNAL = 6 /* a bug in the plug-in, e.g. an exception caught at the boundary */
 } haptel_status;
 
 typedef enum haptel_kind {
@@ -109,9 +109,8 @@ typedef struct haptel_param_value {
 
 /* Signature shared by every kind's factory. On failure it writes a one-line reason into err (always
  * NUL-terminated, at most err_len bytes) and leaves *out_instance NULL. */
-typedef haptel_status (*haptel_create_fn)(const haptel_host* host, const haptel_param_value* params,
-                                          uint32_t n_params, void** out_instance, char* err,
-                                          uint32_t err_len);
+typedef haptel_status (*haptel_create_fn)(const haptel_host* host, const haptel_param_value* params, uint32_t n_params,
+                                          void** out_instance, char* err, uint32_t err_len);
 
 typedef struct haptel_descriptor {
   /* Fixed prefix: never reordered, so any runtime can read it before trusting the rest. */

@@ -52,9 +52,9 @@ typedef enum haptel_robot_mode {
 
 typedef struct haptel_backend_info {
   uint32_t struct_size;
-  uint32_t n_joints;   /* <= HAPTEL_MAX_JOINTS (6 for a UR5) */
-  int64_t period_ns;   /* control period: 8 ms for a UR5 CB3, 2 ms for an e-Series */
-  int32_t clock;       /* haptel_clock */
+  uint32_t n_joints; /* <= HAPTEL_MAX_JOINTS (6 for a UR5) */
+  int64_t period_ns; /* control period: 8 ms for a UR5 CB3, 2 ms for an e-Series */
+  int32_t clock;     /* haptel_clock */
   uint32_t capabilities;
   char joint_names[HAPTEL_MAX_JOINTS][HAPTEL_NAME_LEN];
 } haptel_backend_info;
@@ -63,16 +63,16 @@ typedef struct haptel_backend_info {
 typedef struct haptel_robot_state {
   uint32_t struct_size;
   uint32_t n_joints;
-  int64_t t_ns;                         /* backend clock at the sample */
-  double q[HAPTEL_MAX_JOINTS];          /* joint positions, rad */
-  double qd[HAPTEL_MAX_JOINTS];         /* joint velocities, rad/s */
-  double current_A[HAPTEL_MAX_JOINTS];  /* motor currents, A */
-  double w_S[6];                        /* raw wrist wrench in sensor frame S: fx fy fz (N), tx ty tz (N·m) */
-  int64_t w_S_t_ns;                     /* when w_S was sampled */
-  double g_r_measured;                  /* hand closure the hand reports, [0,1] (NaN if unknown) */
-  int32_t robot_mode;                   /* haptel_robot_mode */
-  int32_t safety_mode;                  /* haptel_safety_mode */
-  char safety_detail[64];               /* why, when safety_mode != NORMAL, e.g. "joint 2 torque 45.1 N·m > 42" */
+  int64_t t_ns;                        /* backend clock at the sample */
+  double q[HAPTEL_MAX_JOINTS];         /* joint positions, rad */
+  double qd[HAPTEL_MAX_JOINTS];        /* joint velocities, rad/s */
+  double current_A[HAPTEL_MAX_JOINTS]; /* motor currents, A */
+  double w_S[6];                       /* raw wrist wrench in sensor frame S: fx fy fz (N), tx ty tz (N·m) */
+  int64_t w_S_t_ns;                    /* when w_S was sampled */
+  double g_r_measured;                 /* hand closure the hand reports, [0,1] (NaN if unknown) */
+  int32_t robot_mode;                  /* haptel_robot_mode */
+  int32_t safety_mode;                 /* haptel_safety_mode */
+  char safety_detail[64];              /* why, when safety_mode != NORMAL, e.g. "joint 2 torque 45.1 N·m > 42" */
 } haptel_robot_state;
 
 typedef enum haptel_command_mode {
@@ -103,10 +103,10 @@ typedef struct haptel_true_contact {
  * applies the success rule (held at least 5 cm above the table for 1 s) to these facts. */
 typedef struct haptel_task_state {
   uint32_t struct_size;
-  int32_t has_task;         /* 0: this backend knows no task (real robot, empty scene) */
-  int32_t object_held;      /* 1 while the target object touches the hand and no other body but the hand */
-  double object_height_m;   /* target's lowest point above the table top, m */
-  double object_p_B[3];     /* target's centre in B, m */
+  int32_t has_task;       /* 0: this backend knows no task (real robot, empty scene) */
+  int32_t object_held;    /* 1 while the target object touches the hand and no other body but the hand */
+  double object_height_m; /* target's lowest point above the table top, m */
+  double object_p_B[3];   /* target's centre in B, m */
 } haptel_task_state;
 
 typedef struct haptel_backend_vtable {

@@ -35,8 +35,7 @@ typedef struct haptel_haptic_vtable {
   haptel_status (*start)(void* inst);
   void (*stop)(void* inst);
   /* intensity[i] in [0,1] of full scale (an armband sends round(255 * intensity) as its motor byte). */
-  haptel_status (*write)(void* inst, uint32_t site_index, int64_t t_ns, const double* intensity,
-                         uint32_t n);
+  haptel_status (*write)(void* inst, uint32_t site_index, int64_t t_ns, const double* intensity, uint32_t n);
   const char* (*last_error)(void* inst);
 } haptel_haptic_vtable;
 

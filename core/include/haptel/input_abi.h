@@ -24,18 +24,18 @@ extern "C" {
 
 typedef struct haptel_hand_sample {
   uint32_t struct_size;
-  int64_t t_ns;          /* when the sample was taken (device clock mapped to the runtime clock) */
-  double T_L_H[16];      /* hand pose in the tracker frame, 4x4 homogeneous, column-major, metres */
-  double g_h;            /* grasp angle of Eq. 1, rad: 0 index straight, pi fully bent */
+  int64_t t_ns;           /* when the sample was taken (device clock mapped to the runtime clock) */
+  double T_L_H[16];       /* hand pose in the tracker frame, 4x4 homogeneous, column-major, metres */
+  double g_h;             /* grasp angle of Eq. 1, rad: 0 index straight, pi fully bent */
   int32_t tracking_valid; /* 0: no hand, low confidence, stale or disconnected -> the robot holds */
-  int32_t clutch;        /* 1 while the operator engages the clutch */
+  int32_t clutch;         /* 1 while the operator engages the clutch */
 } haptel_hand_sample;
 
 /* One frame the runtime sent to a haptic site (a worn armband), exactly as the display got it. */
 typedef struct haptel_haptic_frame {
   uint32_t struct_size;
-  int64_t t_ns;                           /* runtime clock when the frame was sent */
-  char site[HAPTEL_SITE_NAME_LEN];  /* "forearm" (hand/wrist contacts), "upper_arm" (arm contacts) */
+  int64_t t_ns;                    /* runtime clock when the frame was sent */
+  char site[HAPTEL_SITE_NAME_LEN]; /* "forearm" (hand/wrist contacts), "upper_arm" (arm contacts) */
   uint32_t n_actuators;
   double intensity[HAPTEL_MAX_ACTUATORS]; /* [0,1] of full scale, as haptel_haptic_vtable.write */
 } haptel_haptic_frame;
@@ -48,12 +48,12 @@ typedef struct haptel_haptic_frame {
  * in the camera's view, how late, how noisy). Nothing here comes from the ground-truth observers. */
 typedef struct haptel_operator_view {
   uint32_t struct_size;
-  int64_t t_ns;            /* runtime clock of the robot state shown */
-  double T_B_E[16];        /* the robot hand's pose, from the measured joints through the model (column-major) */
-  double g_r_measured;     /* the hand's closure as the hand reports it, [0,1] (NaN unknown) */
-  int32_t robot_stopped;   /* 1 while the robot is stopped by its safety system (the screen shows it) */
-  int32_t target_known;    /* 1 when the world reports the target object (a simulation with a task) */
-  double target_p_B[3];    /* the target object's centre, m: visible only where the camera sees it */
+  int64_t t_ns;          /* runtime clock of the robot state shown */
+  double T_B_E[16];      /* the robot hand's pose, from the measured joints through the model (column-major) */
+  double g_r_measured;   /* the hand's closure as the hand reports it, [0,1] (NaN unknown) */
+  int32_t robot_stopped; /* 1 while the robot is stopped by its safety system (the screen shows it) */
+  int32_t target_known;  /* 1 when the world reports the target object (a simulation with a task) */
+  double target_p_B[3];  /* the target object's centre, m: visible only where the camera sees it */
   uint32_t n_hand_contacts;
   /* Where the world touches the robot hand or wrist (links from the wrist sensor on), m. A person sees
    * a contact only when it is in the camera's view; contacts on the arm are never listed. */

@@ -17,11 +17,11 @@ extern "C" {
 const char* haptel_runtime_version(void);
 
 typedef struct haptel_run_request {
-  uint32_t struct_size;     /* sizeof(haptel_run_request) */
-  const char* config_path;  /* trial config (YAML); NULL or "" = the shipped default */
-  const char* out_dir;      /* where log.csv and summary.json go; NULL or "" = no files */
-  double duration_s;        /* <= 0: the config's run.duration_s */
-  int32_t realtime;         /* -1: the config's run.mode, 0: fast, 1: realtime */
+  uint32_t struct_size;         /* sizeof(haptel_run_request) */
+  const char* config_path;      /* trial config (YAML); NULL or "" = the shipped default */
+  const char* out_dir;          /* where log.csv and summary.json go; NULL or "" = no files */
+  double duration_s;            /* <= 0: the config's run.duration_s */
+  int32_t realtime;             /* -1: the config's run.mode, 0: fast, 1: realtime */
   const char* const* overrides; /* "key.path=value" strings, like --set; may be NULL */
   uint32_t n_overrides;
 } haptel_run_request;

@@ -37,22 +37,29 @@ void add_bench_contacts(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = bench->add_subcommand(
-      "contacts", "Contact-accuracy benchmark: seeded random episodes in the simulation, every estimator scored against "
-                  "the FCL + simulation ground truth (metrics.json, events.csv, metrics.md)");
-  cmd->add_option("--n", args->options.n, "episodes in the whole sweep")->capture_default_str()->check(CLI::PositiveNumber);
+      "contacts",
+      "Contact-accuracy benchmark: seeded random episodes in the simulation, every estimator scored against "
+      "the FCL + simulation ground truth (metrics.json, events.csv, metrics.md)");
+  cmd->add_option("--n", args->options.n, "episodes in the whole sweep")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->options.seed, "random seed of the sweep")->capture_default_str();
-  cmd->add_option("--estimator", args->options.estimators,
-                  "estimator configuration(s) to score: static_paper_literal, static, momentum_observer (default: all)");
+  cmd->add_option(
+      "--estimator", args->options.estimators,
+      "estimator configuration(s) to score: static_paper_literal, static, momentum_observer (default: all)");
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
-  cmd->add_option("--shard", args->shard, "run only shard K of N (episodes i with i mod N = K-1); merge with `haptel bench merge`")
+  cmd->add_option("--shard", args->shard,
+                  "run only shard K of N (episodes i with i mod N = K-1); merge with `haptel bench merge`")
       ->capture_default_str();
   cmd->add_option("--threads", args->options.threads, "worker threads (default: up to 2)");
-  cmd->add_option("--backend-param", args->backend_params,
-                  "override a parameter of the backend plug-in, KEY=VALUE (repeatable; see `haptel plugins --describe bullet`); "
-                  "default: its declared defaults (default noise and model mismatch)");
-  cmd->add_option("--calibration", args->options.calibration,
-                  "estimators' joint model: auto (identify it on the simulated robot first, as `haptel calibrate` does), "
-                  "nominal (the config defaults) or a calibration FILE")
+  cmd->add_option(
+      "--backend-param", args->backend_params,
+      "override a parameter of the backend plug-in, KEY=VALUE (repeatable; see `haptel plugins --describe bullet`); "
+      "default: its declared defaults (default noise and model mismatch)");
+  cmd->add_option(
+         "--calibration", args->options.calibration,
+         "estimators' joint model: auto (identify it on the simulated robot first, as `haptel calibrate` does), "
+         "nominal (the config defaults) or a calibration FILE")
       ->capture_default_str();
   cmd->add_option("--set", args->sets,
                   "override a pipeline config value of every estimator configuration, key.path=value (repeatable), "
@@ -75,7 +82,8 @@ void add_bench_contacts(CLI::App& app) {
       }
       for (const auto& kv : args->sets) {
         const auto eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0) throw haptel::bench::BenchError("--set: expected key.path=value, got '" + kv + "'");
+        if (eq == std::string::npos || eq == 0)
+          throw haptel::bench::BenchError("--set: expected key.path=value, got '" + kv + "'");
         o.estimator_overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
       }
       o.progress = show_progress(args->quiet) ? &std::cerr : nullptr;

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "alloc_counter.hpp"
+#include "bench/cycle_bench.hpp"
 #include "commands.hpp"
 #include "loop/runtime.hpp"
-#include "bench/cycle_bench.hpp"
 
 namespace {
 
@@ -20,9 +20,12 @@ void add_bench_cycle(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = haptel::app::bench_parent(app)->add_subcommand(
-      "cycle", "Time one control cycle (both estimators, haptic map, clutch, DLS IK step, limits, safety) "
-               "against the paper's full KDL LMA solve per cycle");
-  cmd->add_option("--cycles", args->options.cycles, "timed cycles per run")->capture_default_str()->check(CLI::Range(1, 100000000));
+      "cycle",
+      "Time one control cycle (both estimators, haptic map, clutch, DLS IK step, limits, safety) "
+      "against the paper's full KDL LMA solve per cycle");
+  cmd->add_option("--cycles", args->options.cycles, "timed cycles per run")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000000));
   cmd->add_option("--urdf", args->options.urdf_path, "robot model (default: the shipped assets/urdf/ur5.urdf)");
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->callback([args] {

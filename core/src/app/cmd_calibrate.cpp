@@ -31,13 +31,17 @@ bool to_joints(const std::vector<double>& v, haptel::calib::Vector6& out) {
 void add_calibrate(CLI::App& app) {
   auto args = std::make_shared<CalibrateArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "calibrate", "Identify the estimator's K_tau, friction L and viscous b on the config's robot (a contact-free swinging "
-                   "motion; checked against the scene first) and write them for `haptel run --calibration FILE`");
-  cmd->add_option("config", args->config, "Trial config (YAML) naming the backend and scene; default: the default config");
+      "calibrate",
+      "Identify the estimator's K_tau, friction L and viscous b on the config's robot (a contact-free swinging "
+      "motion; checked against the scene first) and write them for `haptel run --calibration FILE`");
+  cmd->add_option("config", args->config,
+                  "Trial config (YAML) naming the backend and scene; default: the default config");
   cmd->add_option("--out", args->out, "calibration file to write")->capture_default_str();
   cmd->add_option("--seconds", args->options.excitation.duration_s, "length of the swinging motion, s")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--home", args->home, "pose the joints swing about, 6 values in rad (default: upper arm up, palm down)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--home", args->home,
+                  "pose the joints swing about, 6 values in rad (default: upper arm up, palm down)")
       ->delimiter(',');
   cmd->add_option("--amplitude", args->amplitude, "swing amplitude per joint, 6 values in rad")->delimiter(',');
   cmd->add_option("--clearance", args->options.clearance_m, "minimum planned distance of every link to the scene, m")

@@ -31,7 +31,8 @@ void add_input(CLI::App& app) {
   show->add_option("--rate", a->options.rate_hz, "Samples per second of runtime time")->capture_default_str();
   show->add_flag("--json", a->options.json, "One JSON object per line");
   auto* fast = show->add_flag("--fast", a->fast, "Simulated clock, no waiting (default when run.mode is fast)");
-  show->add_flag("--realtime", a->realtime, "Paced by the wall clock (default when run.mode is realtime)")->excludes(fast);
+  show->add_flag("--realtime", a->realtime, "Paced by the wall clock (default when run.mode is realtime)")
+      ->excludes(fast);
   show->add_option("--set", a->sets, "Override a config value: key.path=value (repeatable)");
   show->callback([a] {
     if (a->fast) a->options.pacing = it::Pacing::Fast;

@@ -15,8 +15,8 @@ void add_inspect(CLI::App& app) {
     std::string q_text;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "inspect", "Print a URDF chain, joint limits, tip pose, Jacobian and gravity torques at q");
+  CLI::App* cmd =
+      app.add_subcommand("inspect", "Print a URDF chain, joint limits, tip pose, Jacobian and gravity torques at q");
   cmd->add_option("urdf", args->options.urdf, "URDF file")->required();
   cmd->add_option("--q", args->q_text, "joint positions q1,...,q6 in rad (default: all zero)");
   cmd->add_option("--tip", args->options.tip, "tip link of the chain (hand = arm + sensor + hand, tool0 = arm alone)")

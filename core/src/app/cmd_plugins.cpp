@@ -20,7 +20,8 @@ void describe(const haptel::plugin::Registry& registry, const std::string& name)
       const auto& s = d->params[i];
       std::printf("  %-24s %-24s %-10s %s\n      %s\n", s.key, haptel::config::type_name(s.type),
                   s.unit && *s.unit ? s.unit : "-",
-                  s.default_value ? (std::string("default: ") + (*s.default_value ? s.default_value : "\"\"")).c_str() : "REQUIRED",
+                  s.default_value ? (std::string("default: ") + (*s.default_value ? s.default_value : "\"\"")).c_str()
+                                  : "REQUIRED",
                   s.doc ? s.doc : "");
     }
     return;
@@ -30,7 +31,8 @@ void describe(const haptel::plugin::Registry& registry, const std::string& name)
 
 void add_plugins(CLI::App& app) {
   auto name = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("plugins", "List the plug-ins found on the search path, and the refused ones with the reason");
+  CLI::App* cmd =
+      app.add_subcommand("plugins", "List the plug-ins found on the search path, and the refused ones with the reason");
   cmd->add_option("--describe", *name, "Print a plug-in's parameter schema");
   cmd->callback([name] {
     const haptel::plugin::Registry registry;

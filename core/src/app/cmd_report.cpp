@@ -2,8 +2,8 @@
 // self-contained page with its figures (report/html_report.hpp).
 #include <cstdio>
 #include <fstream>
-#include <string>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "commands.hpp"
 #include "report/html_report.hpp"
@@ -38,24 +38,25 @@ std::string report_text(const nlohmann::json& s, const std::string& dir) {
   out.printf("haptel trial report: %s\n\n", dir.c_str());
   out.printf("  config            %s\n", s.value("config_file", "?").c_str());
   for (const auto& p : s.value("plugins", nlohmann::json::array()))
-    out.printf("  %-17s %s %s\n", p.value("role", "?").c_str(), p.value("name", "?").c_str(), p.value("version", "?").c_str());
+    out.printf("  %-17s %s %s\n", p.value("role", "?").c_str(), p.value("name", "?").c_str(),
+               p.value("version", "?").c_str());
   out.printf("  mode              %s, seed %llu\n", s.value("mode", "?").c_str(), s.value("seed", 0ULL));
   out.printf("\n  outcome           %s%s\n", s.value("outcome", "?").c_str(),
-              s.value("outcome_detail", "").empty() ? "" : (" (" + s.value("outcome_detail", "") + ")").c_str());
+             s.value("outcome_detail", "").empty() ? "" : (" (" + s.value("outcome_detail", "") + ")").c_str());
   out.printf("  completion time   %s s\n", number_or_dash(s, "completion_time_s").c_str());
   char period_ms[32];
   std::snprintf(period_ms, sizeof(period_ms), "%.3f", 1e3 * s.value("period_s", 0.0));
   out.printf("  simulated/robot   %s s in %s s wall, %llu cycles of %s ms\n", number_or_dash(s, "duration_s").c_str(),
-              number_or_dash(s, "wall_s").c_str(), s.value("cycles", 0ULL), period_ms);
+             number_or_dash(s, "wall_s").c_str(), s.value("cycles", 0ULL), period_ms);
   out.printf("  deadline misses   %llu\n", s.value("deadline_misses", 0ULL));
   const auto ct = s.value("cycle_time_us", nlohmann::json::object());
   out.printf("  cycle compute     median %s us, p99 %s us, max %s us\n", number_or_dash(ct, "median", "%.0f").c_str(),
-              number_or_dash(ct, "p99", "%.0f").c_str(), number_or_dash(ct, "max", "%.0f").c_str());
+             number_or_dash(ct, "p99", "%.0f").c_str(), number_or_dash(ct, "max", "%.0f").c_str());
   out.printf("\n  paper Fig. 9 metrics        estimated   true (simulation)\n");
   out.printf("  max |tau_k| (N*m)           %-11s %s\n", number_or_dash(s, "max_tau_k_norm", "%.2f").c_str(),
-              number_or_dash(s, "true_max_tau_k_norm", "%.2f").c_str());
+             number_or_dash(s, "true_max_tau_k_norm", "%.2f").c_str());
   out.printf("  max |f_w| (N)               %-11s %s\n", number_or_dash(s, "max_f_w_norm", "%.2f").c_str(),
-              number_or_dash(s, "true_max_f_w_norm", "%.2f").c_str());
+             number_or_dash(s, "true_max_f_w_norm", "%.2f").c_str());
   if (s.contains("haptic_frames"))
     for (const auto& [site, n] : s.at("haptic_frames").items())
       out.printf("  haptic frames     %s: %llu\n", site.c_str(), n.get<unsigned long long>());
@@ -75,7 +76,8 @@ void add_report(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("report", "Print the report of a trial output folder (its summary.json)");
   cmd->add_option("dir", args->dir, "Trial output folder (haptel run --out DIR)")->required();
-  cmd->add_flag("--html", args->html, "Also write DIR/report.html: the summary, its plots and the path (self-contained)");
+  cmd->add_flag("--html", args->html,
+                "Also write DIR/report.html: the summary, its plots and the path (self-contained)");
   cmd->add_flag("--png", args->png, "Also write the report's figures as PNG files (implies --html)");
   cmd->callback([args] {
     const auto dir = std::make_shared<std::string>(args->dir);

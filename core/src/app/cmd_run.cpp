@@ -54,11 +54,13 @@ void add_run(CLI::App& app) {
     const int code = haptel::loop::run_trial(options, summary, error);
     if (code != 0) throw haptel::app::Exit(code, error);
     if (!args->quiet)
-      std::cerr << "outcome: " << summary.outcome << (summary.outcome_detail.empty() ? "" : " (" + summary.outcome_detail + ")")
-                << ", " << summary.cycles << " cycles, " << summary.duration_s << " s in " << summary.wall_s << " s wall"
+      std::cerr << "outcome: " << summary.outcome
+                << (summary.outcome_detail.empty() ? "" : " (" + summary.outcome_detail + ")") << ", " << summary.cycles
+                << " cycles, " << summary.duration_s << " s in " << summary.wall_s << " s wall"
                 << (args->out.empty() ? "" : ", output in " + args->out) << std::endl;
     if (!args->quiet && !args->out.empty())
-      std::cerr << "report: haptel report " << args->out << " --html   (writes " << args->out << "/report.html)" << std::endl;
+      std::cerr << "report: haptel report " << args->out << " --html   (writes " << args->out << "/report.html)"
+                << std::endl;
     haptel::app::command_exit_code() = 0;
   });
 }

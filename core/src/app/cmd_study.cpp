@@ -56,18 +56,21 @@ void add_study(CLI::App& app) {
   CLI::App* study = app.add_subcommand("study", "The paper's experiment with synthetic operators: run, merge, report");
   study->require_subcommand(1);
 
-  CLI::App* r = study->add_subcommand("run", "Run every trial of STUDY.yaml (each an ordinary `haptel run`), then the statistics and figures");
+  CLI::App* r = study->add_subcommand(
+      "run", "Run every trial of STUDY.yaml (each an ordinary `haptel run`), then the statistics and figures");
   r->add_option("study", args->study_file, "the study, e.g. assets/studies/paper.yaml")->required();
   r->add_option("--out", args->out_dir, "the study folder (trials/, trials.csv, stats.*, fig9.*, fig10.*)")->required();
   r->add_option("--subjects", args->subjects, "override the number of subjects");
   r->add_option("--repetitions", args->repetitions, "override the repetitions per condition");
   r->add_option("--jobs", args->jobs, "trials run at once")->check(CLI::Range(1, 64));
-  r->add_option("--shard", args->shard, "run every N-th trial, from the K-th (K/N); `haptel study merge` joins the shards");
+  r->add_option("--shard", args->shard,
+                "run every N-th trial, from the K-th (K/N); `haptel study merge` joins the shards");
   r->add_option("--set", args->sets, "study key=value (subjects, repetitions, seed, duration_s)");
   r->add_option("--trial-set", args->trial_sets, "key.path=value for every trial's `haptel run --set`");
   r->callback([args] { run(*args); });
 
-  CLI::App* m = study->add_subcommand("merge", "Join shard folders into one study folder, with its statistics and figures");
+  CLI::App* m =
+      study->add_subcommand("merge", "Join shard folders into one study folder, with its statistics and figures");
   m->add_option("dirs", args->merge_dirs, "shard folders")->required();
   m->add_option("--out", args->out_dir, "the merged study folder")->required();
   m->callback([args] {

@@ -22,6 +22,7 @@
 #include "calib/calibrate.hpp"
 #include "calib/calibrate_trial.hpp"
 #include "config/trial_config.hpp"
+#include "log/machine.hpp"
 #include "model/robot_model.hpp"
 #include "plugin/host_services.hpp"
 #include "plugin/instances.hpp"
@@ -29,7 +30,6 @@
 #include "stages/pipeline.hpp"
 #include "stages/stage_config.hpp"
 #include "truth/geometry_sources.hpp"
-#include "log/machine.hpp"
 #include "truth/ground_truth.hpp"
 
 namespace haptel::bench {
@@ -170,7 +170,8 @@ class Worker {
     for (const auto& v : values_) {
       const stages::StaticEstimatorConfig est = stages::read_pipeline_config(v).estimation;
       std::optional<IsolationThresholds> t;
-      if (est.arm_wrench_map == stages::ArmWrenchMap::ContactPoint || est.arm_wrench_map == stages::ArmWrenchMap::ContactLink) {
+      if (est.arm_wrench_map == stages::ArmWrenchMap::ContactPoint ||
+          est.arm_wrench_map == stages::ArmWrenchMap::ContactLink) {
         t.emplace();
         for (int j = 0; j < 6; ++j) (*t)[static_cast<std::size_t>(j)] = static_cast<float>(est.isolation_threshold[j]);
       }
@@ -250,7 +251,8 @@ class Worker {
     plugin::BackendInstance backend(s_.backend, host->host(), params);
     haptel_backend_info info{};
     backend.configure(info);
-    if (info.n_joints != 6) throw BenchError("backend '" + s_.opt.backend + "' reports " + std::to_string(info.n_joints) + " joints");
+    if (info.n_joints != 6)
+      throw BenchError("backend '" + s_.opt.backend + "' reports " + std::to_string(info.n_joints) + " joints");
     if (!backend.has_true_contacts())
       throw BenchError("backend '" + s_.opt.backend + "' provides no true contacts (the benchmark needs a simulation)");
     backend.activate();
@@ -277,11 +279,13 @@ class Worker {
     const bool tracing = index == s_.opt.trace_episode && !s_.opt.trace_path.empty();
     std::ostringstream trace;
     if (tracing) {
-      trace << "t,scored,stop_window,touch_arm,touch_hand,f_arm,f_hand,arm_joint,motor_arm,motor_hand,geometry_agrees,n_contacts,tau_arm_max";
+      trace << "t,scored,stop_window,touch_arm,touch_hand,f_arm,f_hand,arm_joint,motor_arm,motor_hand,geometry_agrees,"
+               "n_contacts,tau_arm_max";
       for (int j = 1; j <= 6; ++j) trace << ",q" << j;
       for (int j = 1; j <= 6; ++j) trace << ",cmd_qd" << j;
       for (const auto& name : s_.estimators)
-        for (const char* f : {"arm_on", "hand_on", "f_arm", "f_hand", "iso", "motors_arm", "motors_hand"}) trace << "," << name << "_" << f;
+        for (const char* f : {"arm_on", "hand_on", "f_arm", "f_hand", "iso", "motors_arm", "motors_hand"})
+          trace << "," << name << "_" << f;
       trace << "\n";
     }
     for (int k = 0; k < n_cycles; ++k) {
@@ -324,21 +328,22 @@ class Worker {
       cmd.g_r = 0.0;
       if (tracing) {
         const TruthCycle& tc = truth_series.back();
-        trace << t << "," << tc.scored << "," << tc.stop_window << "," << tc.touch_arm << "," << tc.touch_hand << "," << tc.f_arm
-              << "," << tc.f_hand << "," << tc.arm_joint << "," << tc.motor_arm << "," << tc.motor_hand << "," << tc.geometry_agrees
-              << "," << nc << "," << tc.tau_arm_max();
+        trace << t << "," << tc.scored << "," << tc.stop_window << "," << tc.touch_arm << "," << tc.touch_hand << ","
+              << tc.f_arm << "," << tc.f_hand << "," << tc.arm_joint << "," << tc.motor_arm << "," << tc.motor_hand
+              << "," << tc.geometry_agrees << "," << nc << "," << tc.tau_arm_max();
         for (int j = 0; j < 6; ++j) trace << "," << q[j];
         for (int j = 0; j < 6; ++j) trace << "," << qd[j];
         for (const auto& e : est) {
           const EstimatorCycle& c = e.back();
-          trace << "," << c.arm_on << "," << c.hand_on << "," << c.f_arm << "," << c.f_hand << "," << c.iso << "," << c.motors_arm
-                << "," << c.motors_hand;
+          trace << "," << c.arm_on << "," << c.hand_on << "," << c.f_arm << "," << c.f_hand << "," << c.iso << ","
+                << c.motors_arm << "," << c.motors_hand;
         }
         trace << "\n";
       }
       const haptel_status ws = backend.write_command(cmd);
       if (ws != HAPTEL_OK)
-        throw BenchError(std::string("backend write_command [") + plugin::status_name(ws) + "]: " + backend.last_error());
+        throw BenchError(std::string("backend write_command [") + plugin::status_name(ws) +
+                         "]: " + backend.last_error());
     }
     backend.stop();
     backend.deactivate();
@@ -382,11 +387,13 @@ class Worker {
       // The true force through the map with no threshold: only which motor leads matters here.
       if (c.f_arm >= thr) {
         c.motor_arm = called_motor(R_E_B * s.n_arm_B, haptic_.upper_arm_axes);
-        c.motors_force_arm = strongest(stages::map_channel(R_E_B * s.f_arm_B, 0.0, haptic_.scale, haptic_.upper_arm_axes).motors);
+        c.motors_force_arm =
+            strongest(stages::map_channel(R_E_B * s.f_arm_B, 0.0, haptic_.scale, haptic_.upper_arm_axes).motors);
       }
       if (c.f_hand >= thr) {
         c.motor_hand = called_motor(R_E_B * s.n_hand_B, haptic_.forearm_axes);
-        c.motors_force_hand = strongest(stages::map_channel(R_E_B * s.f_hand_B, 0.0, haptic_.scale, haptic_.forearm_axes).motors);
+        c.motors_force_hand =
+            strongest(stages::map_channel(R_E_B * s.f_hand_B, 0.0, haptic_.scale, haptic_.forearm_axes).motors);
       }
     }
     c.geometry_agrees = !((c.f_arm >= thr && !s.geometric_arm && !c.scripted_arm) ||
@@ -452,9 +459,9 @@ void print_progress(std::ostream& out, std::size_t done, std::size_t total, doub
 // calibration routine on a backend instance with the sweep's parameters on the bare table (the episodes'
 // obstacles are not needed to identify a joint model), seeded from the sweep's seed so every shard gets
 // the same result.
-std::vector<std::pair<std::string, std::string>> sweep_calibration(const ContactBenchOptions& o, const plugin::PluginInfo& info,
-                                                                   const std::vector<std::pair<std::string, std::string>>& kv,
-                                                                   std::string& source) {
+std::vector<std::pair<std::string, std::string>> sweep_calibration(
+    const ContactBenchOptions& o, const plugin::PluginInfo& info,
+    const std::vector<std::pair<std::string, std::string>>& kv, std::string& source) {
   if (o.calibration == "nominal") {
     source = "nominal";
     return {};
@@ -474,8 +481,8 @@ std::vector<std::pair<std::string, std::string>> sweep_calibration(const Contact
   }
   const config::Values defaults = stages::default_stage_values();
   const model::RobotModel model(stages::model_spec_from_config(defaults, o.urdf_path));
-  truth::GroundTruth truth(model, truth::robot_shapes_from_urdf(o.urdf_path, model.link_names()), truth::scene_shapes_from_file(""),
-                           truth::read_truth_config(truth::default_truth_values()));
+  truth::GroundTruth truth(model, truth::robot_shapes_from_urdf(o.urdf_path, model.link_names()),
+                           truth::scene_shapes_from_file(""), truth::read_truth_config(truth::default_truth_values()));
   const std::string bare_table;  // the default scene: the table alone
   const auto host = bench_host(o.urdf_path, bare_table, o.seed ^ 0x63616c6962ULL);  // "calib": no episode's seed
   plugin::ParamSet params(kv);
@@ -506,7 +513,8 @@ ContactBenchRun run_contact_bench(const ContactBenchOptions& o) {
   const auto t_start = Clock::now();
   if (o.n < 1) throw BenchError("--n: expected at least 1 episode, got " + std::to_string(o.n));
   if (o.shard_n < 1 || o.shard_k < 1 || o.shard_k > o.shard_n)
-    throw BenchError("--shard: expected K/N with 1 <= K <= N, got " + std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n));
+    throw BenchError("--shard: expected K/N with 1 <= K <= N, got " + std::to_string(o.shard_k) + "/" +
+                     std::to_string(o.shard_n));
   if (o.urdf_path.empty() || !fs::exists(o.urdf_path)) throw BenchError("robot model '" + o.urdf_path + "' not found");
   std::vector<std::string> estimators = o.estimators.empty() ? estimator_names() : o.estimators;
   for (const auto& e : estimators) {  // unknown names and bad overrides fail here, before any episode
@@ -538,8 +546,9 @@ ContactBenchRun run_contact_bench(const ContactBenchOptions& o) {
   for (const auto& [k, v] : o.backend_params) block.params.push_back({k, v, false, false, 0});
   std::vector<std::pair<std::string, std::string>> kv;
   try {
-    kv = config::validate_plugin_params("bench contacts", block,
-                                        std::span<const haptel_param_spec>(info->descriptor->params, info->descriptor->n_params));
+    kv = config::validate_plugin_params(
+        "bench contacts", block,
+        std::span<const haptel_param_spec>(info->descriptor->params, info->descriptor->n_params));
   } catch (const config::ConfigError& e) {
     throw BenchError(e.what());
   }
@@ -547,7 +556,8 @@ ContactBenchRun run_contact_bench(const ContactBenchOptions& o) {
   std::string pattern = (fs::temp_directory_path() / "haptel-bench-contacts-XXXXXX").string();
   std::vector<char> tmpl(pattern.begin(), pattern.end());
   tmpl.push_back('\0');
-  if (mkdtemp(tmpl.data()) == nullptr) throw BenchError("cannot create a temporary folder for the episodes' scene files");
+  if (mkdtemp(tmpl.data()) == nullptr)
+    throw BenchError("cannot create a temporary folder for the episodes' scene files");
   const std::string tmp_dir(tmpl.data());
 
   std::string calibration_source;

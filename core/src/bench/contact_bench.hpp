@@ -32,15 +32,15 @@ struct BenchError : std::runtime_error {
 const std::vector<std::string>& estimator_names();
 
 struct ContactBenchOptions {
-  int n = 1000;                          // episodes of the whole sweep
+  int n = 1000;  // episodes of the whole sweep
   uint64_t seed = 1;
-  std::vector<std::string> estimators;   // empty: all of estimator_names()
-  int shard_k = 1, shard_n = 1;          // this process runs episodes i with i % shard_n == shard_k - 1
-  int threads = 0;                       // 0: min(2, hardware threads)
-  std::string urdf_path;                 // robot model
-  std::string backend = "bullet";        // backend plug-in (descriptor name)
+  std::vector<std::string> estimators;  // empty: all of estimator_names()
+  int shard_k = 1, shard_n = 1;         // this process runs episodes i with i % shard_n == shard_k - 1
+  int threads = 0;                      // 0: min(2, hardware threads)
+  std::string urdf_path;                // robot model
+  std::string backend = "bullet";       // backend plug-in (descriptor name)
   std::vector<std::pair<std::string, std::string>> backend_params;  // overrides of its declared defaults
-  std::vector<std::string> plugin_path;  // plug-in search path; empty: the default one
+  std::vector<std::string> plugin_path;                             // plug-in search path; empty: the default one
   PlannerSettings planner;
   ScoringSettings scoring;
   // The estimators' joint model (K_τ, friction L, viscous b): "auto" identifies it first on the
@@ -51,7 +51,7 @@ struct ContactBenchOptions {
   // Pipeline config overrides for every estimator configuration (key.path, value), after the
   // calibration: e.g. estimation.observer_gain, haptic_map.threshold.
   std::vector<std::pair<std::string, std::string>> estimator_overrides;
-  std::ostream* progress = nullptr;      // progress bar (a terminal), nullptr: quiet
+  std::ostream* progress = nullptr;  // progress bar (a terminal), nullptr: quiet
   // Per-cycle trace of one episode (ground truth, command, every estimator) as CSV; -1: none.
   int trace_episode = -1;
   std::string trace_path;
@@ -59,15 +59,15 @@ struct ContactBenchOptions {
 
 struct ContactBenchRun {
   uint64_t seed = 0;
-  int n = 0;                             // episodes of the whole sweep
-  std::string shards;                    // "1/1", or the merged shards, e.g. "1/2+2/2"
+  int n = 0;           // episodes of the whole sweep
+  std::string shards;  // "1/1", or the merged shards, e.g. "1/2+2/2"
   std::vector<std::string> estimators;
-  std::string settings;                  // canonical text of the settings that change results
-  std::string calibration_source;        // "auto (...)", "nominal" or the file
+  std::string settings;                                          // canonical text of the settings that change results
+  std::string calibration_source;                                // "auto (...)", "nominal" or the file
   std::vector<std::pair<std::string, std::string>> calibration;  // estimation.* overrides every estimator got
-  double wall_s = 0;                     // sum over the merged runs
-  std::string machine;                   // what wall_s was measured on (log::machine_text; merged: each distinct one)
-  std::vector<EpisodeResult> episodes;   // sorted by index
+  double wall_s = 0;                                             // sum over the merged runs
+  std::string machine;                  // what wall_s was measured on (log::machine_text; merged: each distinct one)
+  std::vector<EpisodeResult> episodes;  // sorted by index
   ScoringSettings scoring;
 };
 

@@ -114,7 +114,8 @@ std::string raw_json(const ContactBenchRun& run) {
   json episodes = json::array();
   for (const auto& ep : run.episodes) {
     json events = json::array();
-    for (const auto& ev : ep.events) events.push_back({ev.channel, ev.begin, ev.end, ev.peak_N, ev.joint, ev.scripted, ev.peak_tau_Nm});
+    for (const auto& ev : ep.events)
+      events.push_back({ev.channel, ev.begin, ev.end, ev.peak_N, ev.joint, ev.scripted, ev.peak_tau_Nm});
     json ests = json::array();
     for (const auto& c : ep.estimators) {
       json outcomes = json::array();
@@ -139,24 +140,26 @@ std::string raw_json(const ContactBenchRun& run) {
                         {"stop_detail", ep.stop_detail},
                         {"geometry_disagreements", ep.geometry_disagreements},
                         {"redraws", ep.redraws},
-                        {"direction_ceiling", {ep.direction_ceiling.arm_ok, ep.direction_ceiling.arm_n,
-                                               ep.direction_ceiling.hand_ok, ep.direction_ceiling.hand_n}},
+                        {"direction_ceiling",
+                         {ep.direction_ceiling.arm_ok, ep.direction_ceiling.arm_n, ep.direction_ceiling.hand_ok,
+                          ep.direction_ceiling.hand_n}},
                         {"events", events},
                         {"estimators", ests}});
   }
-  json root = {{"format", kRawFormat},
-               {"seed", run.seed},
-               {"n", run.n},
-               {"shards", run.shards},
-               {"estimators", run.estimators},
-               {"settings", run.settings},
-               {"calibration_source", run.calibration_source},
-               {"calibration", run.calibration},
-               {"scoring",
-                {run.scoring.threshold_N, run.scoring.strong_N, run.scoring.event_gap_cycles, run.scoring.free_settle_s}},
-               {"wall_s", run.wall_s},
-               {"machine", run.machine},
-               {"episodes", episodes}};
+  json root = {
+      {"format", kRawFormat},
+      {"seed", run.seed},
+      {"n", run.n},
+      {"shards", run.shards},
+      {"estimators", run.estimators},
+      {"settings", run.settings},
+      {"calibration_source", run.calibration_source},
+      {"calibration", run.calibration},
+      {"scoring",
+       {run.scoring.threshold_N, run.scoring.strong_N, run.scoring.event_gap_cycles, run.scoring.free_settle_s}},
+      {"wall_s", run.wall_s},
+      {"machine", run.machine},
+      {"episodes", episodes}};
   return root.dump() + "\n";
 }
 
@@ -169,7 +172,8 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
       throw BenchError("written by another version of haptel (format '" + format + "', this one reads '" + kRawFormat +
                        "'): run that shard again with this version");
     if (format != kRawFormat)
-      throw BenchError("not a raw file of `haptel bench contacts` (format '" + format + "', expected '" + kRawFormat + "')");
+      throw BenchError("not a raw file of `haptel bench contacts` (format '" + format + "', expected '" + kRawFormat +
+                       "')");
     run.seed = root.at("seed").get<uint64_t>();
     run.n = root.at("n").get<int>();
     run.shards = root.at("shards").get<std::string>();
@@ -184,8 +188,10 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
     run.machine = root.value("machine", "unknown");
     for (const auto& je : root.at("episodes")) {
       EpisodeResult ep;
-      ep.index = je.at("index"), ep.kind = je.at("kind"), ep.cycles = je.at("cycles"), ep.cycles_scored = je.at("cycles_scored");
-      ep.period_s = je.at("period_s"), ep.protective_stop = je.at("protective_stop"), ep.stop_detail = je.at("stop_detail");
+      ep.index = je.at("index"), ep.kind = je.at("kind"), ep.cycles = je.at("cycles"),
+      ep.cycles_scored = je.at("cycles_scored");
+      ep.period_s = je.at("period_s"), ep.protective_stop = je.at("protective_stop"),
+      ep.stop_detail = je.at("stop_detail");
       ep.geometry_disagreements = je.at("geometry_disagreements");
       ep.redraws = je.value("redraws", 0);
       if (je.contains("direction_ceiling")) {
@@ -194,7 +200,8 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
       }
       for (const auto& v : je.at("events")) {
         TruthEvent ev;
-        ev.channel = v.at(0), ev.begin = v.at(1), ev.end = v.at(2), ev.peak_N = v.at(3), ev.joint = v.at(4), ev.scripted = v.at(5);
+        ev.channel = v.at(0), ev.begin = v.at(1), ev.end = v.at(2), ev.peak_N = v.at(3), ev.joint = v.at(4),
+        ev.scripted = v.at(5);
         ev.peak_tau_Nm = v.size() > 6 ? v.at(6).get<float>() : 0.0f;
         ep.events.push_back(ev);
       }
@@ -206,15 +213,19 @@ ContactBenchRun parse_raw_json(const std::string& text, const std::string& where
         const auto& iso = jc.at("iso");
         c.iso_n = iso.at(0), c.iso_bounded = iso.at(1), c.iso_exact = iso.at(2);
         const auto& hidden = jc.at("hidden");
-        c.isolation_gated = hidden.at(0).get<bool>(), c.hidden_arm_cycles = hidden.at(1), c.hidden_arm_correct = hidden.at(2);
+        c.isolation_gated = hidden.at(0).get<bool>(), c.hidden_arm_cycles = hidden.at(1),
+        c.hidden_arm_correct = hidden.at(2);
         const auto& fa = jc.at("alarms");
-        c.false_alarms = fa.at(0), c.false_alarms_no_stop = fa.at(1), c.free_cycles = fa.at(2), c.free_cycles_no_stop = fa.at(3);
+        c.false_alarms = fa.at(0), c.false_alarms_no_stop = fa.at(1), c.free_cycles = fa.at(2),
+        c.free_cycles_no_stop = fa.at(3);
         c.noise_arm = dense(jc.at("noise_arm"));
         c.noise_hand = dense(jc.at("noise_hand"));
         c.events_by_joint = jc.at("by_joint").at(0).get<std::array<int64_t, 6>>();
         c.detected_by_joint = jc.at("by_joint").at(1).get<std::array<int64_t, 6>>();
-        for (const auto& o : jc.at("outcomes")) c.outcomes.push_back({o.at(0).get<bool>(), o.at(1).get<float>(), o.at(2).get<float>()});
-        if (c.outcomes.size() != ep.events.size()) throw BenchError("episode " + std::to_string(ep.index) + ": outcomes do not match its events");
+        for (const auto& o : jc.at("outcomes"))
+          c.outcomes.push_back({o.at(0).get<bool>(), o.at(1).get<float>(), o.at(2).get<float>()});
+        if (c.outcomes.size() != ep.events.size())
+          throw BenchError("episode " + std::to_string(ep.index) + ": outcomes do not match its events");
         ep.estimators.push_back(std::move(c));
       }
       if (ep.estimators.size() != run.estimators.size())
@@ -251,8 +262,9 @@ std::string metrics_json(const ContactBenchRun& run) {
                               {"direction_accuracy", num(m.direction_accuracy)},
                               {"confusion", confusion_json(m.confusion)}};
   }
-  ordered_json root = {{"episodes", run.episodes.size()}, {"seed", run.seed}, {"wall_s", run.wall_s},
-                       {"machine", run.machine}, {"calibration", calibration_json(run)}, {"estimators", est}};
+  ordered_json root = {
+      {"episodes", run.episodes.size()},      {"seed", run.seed}, {"wall_s", run.wall_s}, {"machine", run.machine},
+      {"calibration", calibration_json(run)}, {"estimators", est}};
   return root.dump(2) + "\n";
 }
 
@@ -274,35 +286,56 @@ std::string details_json(const ContactBenchRun& run) {
   for (std::size_t e = 0; e < run.estimators.size(); ++e) {
     const EstimatorMetrics& m = metrics[e];
     est[run.estimators[e]] = {
-        {"channel_accuracy", num(m.channel_accuracy)},   {"precision_arm", num(m.precision_arm)},
-        {"recall_arm", num(m.recall_arm)},               {"f1_arm", num(m.f1_arm)},
-        {"precision_hand", num(m.precision_hand)},       {"recall_hand", num(m.recall_hand)},
-        {"f1_hand", num(m.f1_hand)},                     {"event_precision_arm", num(m.event_precision_arm)},
-        {"event_recall_arm", num(m.event_recall_arm)},   {"event_precision_hand", num(m.event_precision_hand)},
-        {"event_recall_hand", num(m.event_recall_hand)}, {"recall_10N", num(m.recall_10N)},
-        {"recall_10N_cycles", num(m.recall_10N_cycles)}, {"false_alarms", m.false_alarms},
+        {"channel_accuracy", num(m.channel_accuracy)},
+        {"precision_arm", num(m.precision_arm)},
+        {"recall_arm", num(m.recall_arm)},
+        {"f1_arm", num(m.f1_arm)},
+        {"precision_hand", num(m.precision_hand)},
+        {"recall_hand", num(m.recall_hand)},
+        {"f1_hand", num(m.f1_hand)},
+        {"event_precision_arm", num(m.event_precision_arm)},
+        {"event_recall_arm", num(m.event_recall_arm)},
+        {"event_precision_hand", num(m.event_precision_hand)},
+        {"event_recall_hand", num(m.event_recall_hand)},
+        {"recall_10N", num(m.recall_10N)},
+        {"recall_10N_cycles", num(m.recall_10N_cycles)},
+        {"false_alarms", m.false_alarms},
         {"false_alarms_per_min", num(m.false_alarms_per_min)},
         {"false_alarms_per_min_stops", num(m.false_alarms_per_min_stops)},
-        {"free_minutes", m.free_minutes},                {"free_minutes_no_stop", m.free_minutes_no_stop},
-        {"latency_p50_ms", num(m.latency_p50_ms)},       {"latency_p95_ms", num(m.latency_p95_ms)},
+        {"free_minutes", m.free_minutes},
+        {"free_minutes_no_stop", m.free_minutes_no_stop},
+        {"latency_p50_ms", num(m.latency_p50_ms)},
+        {"latency_p95_ms", num(m.latency_p95_ms)},
         {"latency_samples", m.latency_samples},
-        {"isolation_accuracy", num(m.isolation_accuracy)}, {"isolation_exact", num(m.isolation_exact)},
-        {"force_rmse_arm_N", num(m.force_rmse_arm_N)},   {"force_rel_arm", num(m.force_rel_arm)},
-        {"force_rmse_hand_N", num(m.force_rmse_hand_N)}, {"force_rel_hand", num(m.force_rel_hand)},
-        {"direction_accuracy", num(m.direction_accuracy)}, {"direction_arm", num(m.direction_arm)},
+        {"isolation_accuracy", num(m.isolation_accuracy)},
+        {"isolation_exact", num(m.isolation_exact)},
+        {"force_rmse_arm_N", num(m.force_rmse_arm_N)},
+        {"force_rel_arm", num(m.force_rel_arm)},
+        {"force_rmse_hand_N", num(m.force_rmse_hand_N)},
+        {"force_rel_hand", num(m.force_rel_hand)},
+        {"direction_accuracy", num(m.direction_accuracy)},
+        {"direction_arm", num(m.direction_arm)},
         {"direction_hand", num(m.direction_hand)},
-        {"noise_floor_arm_N", {{"p50", num(m.noise_arm_p50_N)}, {"p95", num(m.noise_arm_p95_N)}, {"p99", num(m.noise_arm_p99_N)}}},
-        {"noise_floor_hand_N", {{"p50", num(m.noise_hand_p50_N)}, {"p95", num(m.noise_hand_p95_N)}, {"p99", num(m.noise_hand_p99_N)}}},
-        {"arm_events_by_joint", m.events_by_joint},      {"arm_events_detected_by_joint", m.detected_by_joint},
+        {"noise_floor_arm_N",
+         {{"p50", num(m.noise_arm_p50_N)}, {"p95", num(m.noise_arm_p95_N)}, {"p99", num(m.noise_arm_p99_N)}}},
+        {"noise_floor_hand_N",
+         {{"p50", num(m.noise_hand_p50_N)}, {"p95", num(m.noise_hand_p95_N)}, {"p99", num(m.noise_hand_p99_N)}}},
+        {"arm_events_by_joint", m.events_by_joint},
+        {"arm_events_detected_by_joint", m.detected_by_joint},
         {"cycles", m.cycles},
-        {"events", m.events},                            {"events_10N", m.events_10N},
-        {"recall_10N_observable", num(m.recall_10N_observable)}, {"events_10N_observable", m.events_10N_observable},
-        {"missed_10N", m.missed_10N},                    {"missed_10N_hidden", m.missed_10N_hidden},
+        {"events", m.events},
+        {"events_10N", m.events_10N},
+        {"recall_10N_observable", num(m.recall_10N_observable)},
+        {"events_10N_observable", m.events_10N_observable},
+        {"missed_10N", m.missed_10N},
+        {"missed_10N_hidden", m.missed_10N_hidden},
         {"channel_accuracy_visible", num(m.channel_accuracy_visible)},
-        {"misclassified_cycles", m.misclassified},       {"hidden_arm_cycles", m.hidden_arm_cycles},
+        {"misclassified_cycles", m.misclassified},
+        {"hidden_arm_cycles", m.hidden_arm_cycles},
         {"hidden_misclassified_cycles", m.hidden_misclassified},
         {"isolation_gated", m.isolation_gated},
-        {"slow_events", m.slow_events},                  {"slow_arm_events", m.slow_arm_events},
+        {"slow_events", m.slow_events},
+        {"slow_arm_events", m.slow_arm_events},
         {"slow_arm_events_visible_at_onset", m.slow_arm_events_visible_at_onset},
         {"confusion", confusion_json(m.confusion)}};
   }
@@ -310,33 +343,39 @@ std::string details_json(const ContactBenchRun& run) {
   for (const auto& [k, n] : kinds) kinds_j[k] = n;
   ordered_json targets = ordered_json::array();
   for (const TargetCheck& t : target_checks(run, metrics))
-    targets.push_back({{"metric", t.metric}, {"value", num(t.value)}, {"limit", t.limit},
-                       {"bound", t.at_least ? ">=" : "<="}, {"met", t.met ? ordered_json(*t.met) : ordered_json(nullptr)},
-                       {"margin", t.margin}, {"why", t.why}});
-  ordered_json root = {{"episodes", run.episodes.size()},
-                       {"n", run.n},
-                       {"seed", run.seed},
-                       {"shards", run.shards},
-                       {"wall_s", run.wall_s},
-                       {"machine", run.machine},
-                       {"simulated_s", sim_s},
-                       {"cycles_scored", cycles},
-                       {"episode_kinds", kinds_j},
-                       {"protective_stops", stops},
-                       {"redrawn_episodes", redrawn},
-                       {"geometry_disagreement_cycles", disagree},
-                       {"direction_ceiling", {{"all", num(ceiling.all)}, {"arm", num(ceiling.arm)}, {"hand", num(ceiling.hand)}}},
-                       {"settings", run.settings},
-                       {"calibration", calibration_json(run)},
-                       {"targets_momentum_observer", targets},
-                       {"estimators", est}};
+    targets.push_back({{"metric", t.metric},
+                       {"value", num(t.value)},
+                       {"limit", t.limit},
+                       {"bound", t.at_least ? ">=" : "<="},
+                       {"met", t.met ? ordered_json(*t.met) : ordered_json(nullptr)},
+                       {"margin", t.margin},
+                       {"why", t.why}});
+  ordered_json root = {
+      {"episodes", run.episodes.size()},
+      {"n", run.n},
+      {"seed", run.seed},
+      {"shards", run.shards},
+      {"wall_s", run.wall_s},
+      {"machine", run.machine},
+      {"simulated_s", sim_s},
+      {"cycles_scored", cycles},
+      {"episode_kinds", kinds_j},
+      {"protective_stops", stops},
+      {"redrawn_episodes", redrawn},
+      {"geometry_disagreement_cycles", disagree},
+      {"direction_ceiling", {{"all", num(ceiling.all)}, {"arm", num(ceiling.arm)}, {"hand", num(ceiling.hand)}}},
+      {"settings", run.settings},
+      {"calibration", calibration_json(run)},
+      {"targets_momentum_observer", targets},
+      {"estimators", est}};
   return root.dump(2) + "\n";
 }
 
 std::string events_csv(const ContactBenchRun& run) {
   std::ostringstream out;
   out << "episode,kind,event,channel,source,joint,onset_s,duration_s,peak_force_N,peak_joint_torque_Nm";
-  for (const auto& e : run.estimators) out << "," << e << "_detected," << e << "_latency_ms," << e << "_torque_visible_ms";
+  for (const auto& e : run.estimators)
+    out << "," << e << "_detected," << e << "_latency_ms," << e << "_torque_visible_ms";
   out << "\n";
   char buf[64];
   for (const auto& ep : run.episodes) {
@@ -344,8 +383,9 @@ std::string events_csv(const ContactBenchRun& run) {
       const TruthEvent& ev = ep.events[i];
       out << ep.index << "," << ep.kind << "," << i << "," << (ev.channel == 1 ? "arm" : "hand") << ","
           << (ev.scripted ? "scripted" : "obstacle") << "," << ev.joint << ",";
-      std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.2f,%.2f", (ev.begin + 1) * ep.period_s, (ev.end - ev.begin + 1) * ep.period_s,
-                    static_cast<double>(ev.peak_N), static_cast<double>(ev.peak_tau_Nm));
+      std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.2f,%.2f", (ev.begin + 1) * ep.period_s,
+                    (ev.end - ev.begin + 1) * ep.period_s, static_cast<double>(ev.peak_N),
+                    static_cast<double>(ev.peak_tau_Nm));
       out << buf;
       for (const auto& c : ep.estimators) {
         const EventOutcome& o = c.outcomes[i];
@@ -382,12 +422,12 @@ std::string metrics_markdown(const ContactBenchRun& run) {
   std::ostringstream md;
   md << "# haptel bench contacts\n\n";
   md << "Episodes " << run.episodes.size() << " (of " << run.n << ", shards " << run.shards << "), seed " << run.seed
-     << ", wall " << fixed(run.wall_s, 1) << " s (" << run.machine << "), simulated " << fixed(sim_s, 0) << " s, " << cycles
-     << " scored cycles. Kinds:";
+     << ", wall " << fixed(run.wall_s, 1) << " s (" << run.machine << "), simulated " << fixed(sim_s, 0) << " s, "
+     << cycles << " scored cycles. Kinds:";
   for (const auto& [k, n] : kinds) md << " " << k << " " << n << ";";
   md << " protective stops " << stops << "; re-drawn because the simulation started in contact " << redrawn
-     << "; cycles where FCL and the simulation's contacts disagree on a channel "
-     << disagree << ".\n\nEstimators' joint model: " << run.calibration_source;
+     << "; cycles where FCL and the simulation's contacts disagree on a channel " << disagree
+     << ".\n\nEstimators' joint model: " << run.calibration_source;
   for (const auto& [k, v] : run.calibration) md << "; " << k << " = " << v;
   md << ".\n\n";
   auto row = [&](const std::string& name, const std::string& target, auto value) {
@@ -404,28 +444,39 @@ std::string metrics_markdown(const ContactBenchRun& run) {
   row("channel accuracy (per cycle)", ">= 99 %", [](const M& m) { return pct(m.channel_accuracy); });
   // Hidden contacts exist only for estimators that isolation gates: "–" for the others.
   row("channel accuracy without hidden arm cycles (true torque within the isolation thresholds)", "", [](const M& m) {
-    return m.isolation_gated ? pct(m.channel_accuracy_visible) + " (" + std::to_string(m.hidden_arm_cycles) + " hidden)" : "–";
+    return m.isolation_gated ? pct(m.channel_accuracy_visible) + " (" + std::to_string(m.hidden_arm_cycles) + " hidden)"
+                             : "–";
   });
-  row("precision arm / hand (per cycle)", "", [](const M& m) { return pct(m.precision_arm) + " / " + pct(m.precision_hand); });
+  row("precision arm / hand (per cycle)", "",
+      [](const M& m) { return pct(m.precision_arm) + " / " + pct(m.precision_hand); });
   row("recall arm / hand (per cycle)", "", [](const M& m) { return pct(m.recall_arm) + " / " + pct(m.recall_hand); });
   row("F1 arm / hand (per cycle)", "", [](const M& m) { return pct(m.f1_arm) + " / " + pct(m.f1_hand); });
-  row("event precision arm / hand", "", [](const M& m) { return pct(m.event_precision_arm) + " / " + pct(m.event_precision_hand); });
-  row("event recall arm / hand", "", [](const M& m) { return pct(m.event_recall_arm) + " / " + pct(m.event_recall_hand); });
-  row("recall, events >= 10 N", ">= 99 %", [](const M& m) { return pct(m.recall_10N) + " (" + std::to_string(m.events_10N) + ")"; });
+  row("event precision arm / hand", "",
+      [](const M& m) { return pct(m.event_precision_arm) + " / " + pct(m.event_precision_hand); });
+  row("event recall arm / hand", "",
+      [](const M& m) { return pct(m.event_recall_arm) + " / " + pct(m.event_recall_hand); });
+  row("recall, events >= 10 N", ">= 99 %",
+      [](const M& m) { return pct(m.recall_10N) + " (" + std::to_string(m.events_10N) + ")"; });
   row("recall, events >= 10 N whose true joint torque exceeds the isolation threshold", "", [](const M& m) {
-    return m.isolation_gated ? pct(m.recall_10N_observable) + " (" + std::to_string(m.events_10N_observable) + ")" : "–";
+    return m.isolation_gated ? pct(m.recall_10N_observable) + " (" + std::to_string(m.events_10N_observable) + ")"
+                             : "–";
   });
   row("recall, cycles >= 10 N", "", [](const M& m) { return pct(m.recall_10N_cycles); });
   row("false alarms / min, smooth motion", "", [](const M& m) { return fixed(m.false_alarms_per_min, 3); });
   row("false alarms / min, incl. sudden stops", "<= 0.1", [](const M& m) {
-    return fixed(m.false_alarms_per_min_stops, 3) + " (" + std::to_string(m.false_alarms) + " in " + fixed(m.free_minutes, 1) + " min)";
+    return fixed(m.false_alarms_per_min_stops, 3) + " (" + std::to_string(m.false_alarms) + " in " +
+           fixed(m.free_minutes, 1) + " min)";
   });
   row("latency p50 / p95 (ms; events with the channel off before)", "p95 <= 20", [](const M& m) {
-    return fixed(m.latency_p50_ms, 0) + " / " + fixed(m.latency_p95_ms, 0) + " (" + std::to_string(m.latency_samples) + ")";
+    return fixed(m.latency_p50_ms, 0) + " / " + fixed(m.latency_p95_ms, 0) + " (" + std::to_string(m.latency_samples) +
+           ")";
   });
-  row("isolation: valid lower bound / exact", "", [](const M& m) { return pct(m.isolation_accuracy) + " / " + pct(m.isolation_exact); });
-  row("force RMSE arm / hand (N)", "", [](const M& m) { return fixed(m.force_rmse_arm_N, 2) + " / " + fixed(m.force_rmse_hand_N, 2); });
-  row("force mean relative error arm / hand", "", [](const M& m) { return pct(m.force_rel_arm) + " / " + pct(m.force_rel_hand); });
+  row("isolation: valid lower bound / exact", "",
+      [](const M& m) { return pct(m.isolation_accuracy) + " / " + pct(m.isolation_exact); });
+  row("force RMSE arm / hand (N)", "",
+      [](const M& m) { return fixed(m.force_rmse_arm_N, 2) + " / " + fixed(m.force_rmse_hand_N, 2); });
+  row("force mean relative error arm / hand", "",
+      [](const M& m) { return pct(m.force_rel_arm) + " / " + pct(m.force_rel_hand); });
   row("direction accuracy (arm / hand)", ">= 95 %", [](const M& m) {
     return pct(m.direction_accuracy) + " (" + pct(m.direction_arm) + " / " + pct(m.direction_hand) + ")";
   });
@@ -446,7 +497,10 @@ std::string metrics_markdown(const ContactBenchRun& run) {
     md << "\nTargets (momentum observer):\n\n";
     for (const TargetCheck& t : targets)
       md << "- " << t.metric << " " << t.target << ": " << t.measured << ", "
-         << (!t.met ? std::string("not judged") : *t.met ? std::string("met") : t.margin) << ". " << t.why << "\n";
+         << (!t.met   ? std::string("not judged")
+             : *t.met ? std::string("met")
+                      : t.margin)
+         << ". " << t.why << "\n";
   } else {
     const DirectionCeilingMetrics ceiling = direction_ceiling(run.episodes);
     md << "\nDirection ceiling: the true contact force itself, through the same haptic map, calls for the motor of "
@@ -460,7 +514,8 @@ std::string metrics_markdown(const ContactBenchRun& run) {
     md << "- " << run.estimators[e] << ":";
     for (int i = 0; i < kClasses; ++i) {
       md << (i ? "; " : " ") << class_name(i) << " [";
-      for (int j = 0; j < kClasses; ++j) md << (j ? ", " : "") << metrics[e].confusion[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+      for (int j = 0; j < kClasses; ++j)
+        md << (j ? ", " : "") << metrics[e].confusion[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
       md << "]";
     }
     md << "\n";
@@ -483,7 +538,8 @@ void write_bench_outputs(const ContactBenchRun& run, const std::string& dir) {
 ContactBenchRun load_bench_run(const std::string& dir) {
   const fs::path path = fs::path(dir) / "raw.json";
   std::ifstream in(path);
-  if (!in) throw BenchError(path.string() + ": cannot open (is '" + dir + "' the --out folder of `haptel bench contacts`?)");
+  if (!in)
+    throw BenchError(path.string() + ": cannot open (is '" + dir + "' the --out folder of `haptel bench contacts`?)");
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_raw_json(ss.str(), path.string());
@@ -504,21 +560,28 @@ ContactBenchRun merge_bench_runs(const std::vector<ContactBenchRun>& runs) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const ContactBenchRun& r = runs[i];
     const std::string which = "run " + std::to_string(i + 1) + " (shards " + r.shards + ")";
-    if (r.seed != first.seed) throw BenchError("merge: " + which + " has seed " + std::to_string(r.seed) + ", the first " + std::to_string(first.seed));
-    if (r.n != first.n) throw BenchError("merge: " + which + " is a sweep of " + std::to_string(r.n) + " episodes, the first of " + std::to_string(first.n));
-    if (r.estimators != first.estimators) throw BenchError("merge: " + which + " scored other estimators than the first");
+    if (r.seed != first.seed)
+      throw BenchError("merge: " + which + " has seed " + std::to_string(r.seed) + ", the first " +
+                       std::to_string(first.seed));
+    if (r.n != first.n)
+      throw BenchError("merge: " + which + " is a sweep of " + std::to_string(r.n) + " episodes, the first of " +
+                       std::to_string(first.n));
+    if (r.estimators != first.estimators)
+      throw BenchError("merge: " + which + " scored other estimators than the first");
     if (r.settings != first.settings) throw BenchError("merge: " + which + " ran with other settings than the first");
     if (r.calibration != first.calibration)
       throw BenchError("merge: " + which + " ran with another estimator calibration than the first");
     for (const auto& ep : r.episodes) {
-      if (!seen.insert(ep.index).second) throw BenchError("merge: episode " + std::to_string(ep.index) + " appears twice (" + which + ")");
+      if (!seen.insert(ep.index).second)
+        throw BenchError("merge: episode " + std::to_string(ep.index) + " appears twice (" + which + ")");
       out.episodes.push_back(ep);
     }
     out.shards += (i ? "+" : "") + r.shards;
     out.wall_s += r.wall_s;
     if (out.machine.find(r.machine) == std::string::npos) out.machine += (out.machine.empty() ? "" : "; ") + r.machine;
   }
-  std::sort(out.episodes.begin(), out.episodes.end(), [](const EpisodeResult& a, const EpisodeResult& b) { return a.index < b.index; });
+  std::sort(out.episodes.begin(), out.episodes.end(),
+            [](const EpisodeResult& a, const EpisodeResult& b) { return a.index < b.index; });
   return out;
 }
 

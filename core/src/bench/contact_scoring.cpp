@@ -128,16 +128,22 @@ EpisodeResult score_episode(int index, const std::string& kind, double period_s,
       const TruthCycle& t = T(k);
       const EstimatorCycle& e = E(k);
       const bool ta = active_arm(k), th = active_hand(k);
-      ++c.confusion[static_cast<std::size_t>(class_of(ta, th))][static_cast<std::size_t>(class_of(e.arm_on, e.hand_on))];
+      ++c.confusion[static_cast<std::size_t>(class_of(ta, th))]
+                   [static_cast<std::size_t>(class_of(e.arm_on, e.hand_on))];
       if (ta && hidden(k)) {
         ++c.hidden_arm_cycles;
         if (class_of(ta, th) == class_of(e.arm_on, e.hand_on)) ++c.hidden_arm_correct;
       }
-      auto tally = [&](EstimatorCounts::Channel& ch, bool truly, bool on, float f_true, float f_est, int m_true, unsigned m_est) {
-        if (truly && on) ++ch.tp;
-        else if (on) ++ch.fp;
-        else if (truly) ++ch.fn;
-        else ++ch.tn;
+      auto tally = [&](EstimatorCounts::Channel& ch, bool truly, bool on, float f_true, float f_est, int m_true,
+                       unsigned m_est) {
+        if (truly && on)
+          ++ch.tp;
+        else if (on)
+          ++ch.fp;
+        else if (truly)
+          ++ch.fn;
+        else
+          ++ch.tn;
         if (!truly) return;
         if (f_true >= settings.strong_N) {
           ++ch.cycles_10N;
@@ -169,7 +175,8 @@ EpisodeResult score_episode(int index, const std::string& kind, double period_s,
         ++c.noise_arm[bin(e.f_arm)];
         ++c.noise_hand[bin(e.f_hand)];
         const EstimatorCycle* prev = k > 0 ? &E(k - 1) : nullptr;
-        const int rising = (e.arm_on && !(prev && prev->arm_on) ? 1 : 0) + (e.hand_on && !(prev && prev->hand_on) ? 1 : 0);
+        const int rising =
+            (e.arm_on && !(prev && prev->arm_on) ? 1 : 0) + (e.hand_on && !(prev && prev->hand_on) ? 1 : 0);
         c.false_alarms += rising;
         if (!t.stop_window) c.false_alarms_no_stop += rising;
       }
@@ -316,7 +323,8 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
   m.confusion = sum.confusion;
   m.cycles = total;
   m.channel_accuracy = ratio(static_cast<double>(diagonal), static_cast<double>(total));
-  m.channel_accuracy_visible = ratio(static_cast<double>(diagonal - hidden_correct), static_cast<double>(total - m.hidden_arm_cycles));
+  m.channel_accuracy_visible =
+      ratio(static_cast<double>(diagonal - hidden_correct), static_cast<double>(total - m.hidden_arm_cycles));
   m.misclassified = total - diagonal;
   m.hidden_misclassified = m.hidden_arm_cycles - hidden_correct;
   auto prf = [](const EstimatorCounts::Channel& c, double& p, double& r, double& f1) {
@@ -328,7 +336,8 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
   prf(sum.hand, m.precision_hand, m.recall_hand, m.f1_hand);
   m.events_10N = strong;
   m.recall_10N = ratio(static_cast<double>(strong_detected), static_cast<double>(strong));
-  m.recall_10N_observable = ratio(static_cast<double>(strong_observable_detected), static_cast<double>(m.events_10N_observable));
+  m.recall_10N_observable =
+      ratio(static_cast<double>(strong_observable_detected), static_cast<double>(m.events_10N_observable));
   m.recall_10N_cycles = ratio(static_cast<double>(sum.arm.detected_10N + sum.hand.detected_10N),
                               static_cast<double>(sum.arm.cycles_10N + sum.hand.cycles_10N));
   m.free_minutes = free_s / 60.0;
@@ -347,8 +356,10 @@ EstimatorMetrics compute_metrics(const std::vector<EpisodeResult>& episodes, std
   m.latency_p95_ms = percentile(latencies, 0.95);
   m.isolation_accuracy = ratio(static_cast<double>(sum.iso_bounded), static_cast<double>(sum.iso_n));
   m.isolation_exact = ratio(static_cast<double>(sum.iso_exact), static_cast<double>(sum.iso_n));
-  m.force_rmse_arm_N = sum.arm.force_n > 0 ? std::sqrt(sum.arm.force_sq_err / static_cast<double>(sum.arm.force_n)) : kNaN;
-  m.force_rmse_hand_N = sum.hand.force_n > 0 ? std::sqrt(sum.hand.force_sq_err / static_cast<double>(sum.hand.force_n)) : kNaN;
+  m.force_rmse_arm_N =
+      sum.arm.force_n > 0 ? std::sqrt(sum.arm.force_sq_err / static_cast<double>(sum.arm.force_n)) : kNaN;
+  m.force_rmse_hand_N =
+      sum.hand.force_n > 0 ? std::sqrt(sum.hand.force_sq_err / static_cast<double>(sum.hand.force_n)) : kNaN;
   m.force_rel_arm = ratio(sum.arm.force_rel_err, static_cast<double>(sum.arm.force_n));
   m.force_rel_hand = ratio(sum.hand.force_rel_err, static_cast<double>(sum.hand.force_n));
   m.direction_accuracy = ratio(static_cast<double>(sum.arm.direction_ok + sum.hand.direction_ok),

@@ -73,14 +73,14 @@ struct EstimatorCycle {
 
 // The ground truth of one cycle, as scoring needs it.
 struct TruthCycle {
-  bool scored = false;        // after the warm-up
-  bool stop_window = false;   // within 0.5 s after a sudden stop
-  bool touch_arm = false, touch_hand = false;  // any contact on the channel (geometry or force > 0)
+  bool scored = false;                               // after the warm-up
+  bool stop_window = false;                          // within 0.5 s after a sudden stop
+  bool touch_arm = false, touch_hand = false;        // any contact on the channel (geometry or force > 0)
   bool scripted_arm = false, scripted_hand = false;  // a scripted force acts on the channel
-  float f_arm = 0, f_hand = 0;  // |resultant true force| per channel, N
-  std::array<float, 6> tau_arm{};  // |τ_i| of the true arm contacts' joint torques, N·m
+  float f_arm = 0, f_hand = 0;                       // |resultant true force| per channel, N
+  std::array<float, 6> tau_arm{};                    // |τ_i| of the true arm contacts' joint torques, N·m
   float tau_arm_max() const { return *std::max_element(tau_arm.begin(), tau_arm.end()); }
-  int arm_joint = 0;            // joint moving the most distal arm link in contact (1..6), 0 none
+  int arm_joint = 0;                    // joint moving the most distal arm link in contact (1..6), 0 none
   int motor_arm = -1, motor_hand = -1;  // motor the true normal calls for (0..3), -1 none
   // Strongest motor(s) the true contact force itself drives through the haptic map (mask as in
   // EstimatorCycle): what an estimator that measured the force exactly would render.
@@ -90,11 +90,11 @@ struct TruthCycle {
 
 // A contact event of the ground truth (see above).
 struct TruthEvent {
-  int channel = 1;  // 1 arm, 2 hand
+  int channel = 1;         // 1 arm, 2 hand
   int begin = 0, end = 0;  // cycle indices, inclusive
   float peak_N = 0;
   float peak_tau_Nm = 0;  // arm: largest true joint torque during the event (what currents can see)
-  int joint = 0;    // arm: isolation target (1..6); hand: 0
+  int joint = 0;          // arm: isolation target (1..6); hand: 0
   bool scripted = false;
 };
 
@@ -107,28 +107,28 @@ struct EventOutcome {
 };
 
 // Raw counts of one estimator in one episode. Everything is a sum, so episodes add up exactly.
-inline constexpr int kNoiseBins = 240;        // 0.25 N each: 0..60 N, the last bin takes everything above
+inline constexpr int kNoiseBins = 240;  // 0.25 N each: 0..60 N, the last bin takes everything above
 inline constexpr double kNoiseBinN = 0.25;
 
 struct EstimatorCounts {
   std::array<std::array<int64_t, kClasses>, kClasses> confusion{};  // [true][estimated]
   struct Channel {
-    int64_t tp = 0, fp = 0, fn = 0, tn = 0;           // per cycle
-    int64_t cycles_10N = 0, detected_10N = 0;          // truly active cycles with >= 10 N, and detected
-    double force_sq_err = 0, force_rel_err = 0;        // sums over truly active cycles
+    int64_t tp = 0, fp = 0, fn = 0, tn = 0;      // per cycle
+    int64_t cycles_10N = 0, detected_10N = 0;    // truly active cycles with >= 10 N, and detected
+    double force_sq_err = 0, force_rel_err = 0;  // sums over truly active cycles
     int64_t force_n = 0;
     int64_t direction_ok = 0, direction_n = 0;
-    int64_t events = 0, events_detected = 0;           // per event
-    int64_t alarms = 0, alarms_true = 0;               // runs of estimated activity, those touching a contact
+    int64_t events = 0, events_detected = 0;  // per event
+    int64_t alarms = 0, alarms_true = 0;      // runs of estimated activity, those touching a contact
   } arm, hand;
   int64_t iso_n = 0, iso_bounded = 0, iso_exact = 0;
   bool isolation_gated = false;  // scored against isolation thresholds (hidden cycles and events apply)
   int64_t hidden_arm_cycles = 0, hidden_arm_correct = 0;  // hidden cycles (see above), rightly classified
-  int64_t false_alarms = 0, false_alarms_no_stop = 0;  // in contact-free cycles (without stop windows)
+  int64_t false_alarms = 0, false_alarms_no_stop = 0;     // in contact-free cycles (without stop windows)
   int64_t free_cycles = 0, free_cycles_no_stop = 0;
-  std::array<int64_t, kNoiseBins> noise_arm{}, noise_hand{};  // |f_est| in contact-free cycles
+  std::array<int64_t, kNoiseBins> noise_arm{}, noise_hand{};      // |f_est| in contact-free cycles
   std::array<int64_t, 6> events_by_joint{}, detected_by_joint{};  // arm events by isolation target joint
-  std::vector<EventOutcome> outcomes;  // one per TruthEvent of the episode, same order
+  std::vector<EventOutcome> outcomes;                             // one per TruthEvent of the episode, same order
 };
 
 struct EpisodeResult {
@@ -139,7 +139,7 @@ struct EpisodeResult {
   bool protective_stop = false;
   std::string stop_detail;
   int64_t geometry_disagreements = 0;  // scored cycles where TruthCycle::geometry_agrees is false
-  int redraws = 0;  // plans drawn again for this index because the simulation started in contact
+  int redraws = 0;                     // plans drawn again for this index because the simulation started in contact
   // Direction ceiling (truth only): over the truly active, direction-scored cycles of each channel, how
   // often the true force's strongest motor is the one the true normal calls for.
   struct DirectionCeiling {
@@ -173,8 +173,8 @@ struct EstimatorMetrics {
          f1_hand = 0, recall_10N = 0, recall_10N_cycles = 0, false_alarms_per_min = 0, false_alarms_per_min_stops = 0,
          latency_p50_ms = 0, latency_p95_ms = 0, isolation_accuracy = 0, isolation_exact = 0, force_rmse_arm_N = 0,
          force_rmse_hand_N = 0, force_rel_arm = 0, force_rel_hand = 0, direction_accuracy = 0, direction_arm = 0,
-         direction_hand = 0,
-         event_recall_arm = 0, event_recall_hand = 0, event_precision_arm = 0, event_precision_hand = 0;
+         direction_hand = 0, event_recall_arm = 0, event_recall_hand = 0, event_precision_arm = 0,
+         event_precision_hand = 0;
   std::array<std::array<int64_t, kClasses>, kClasses> confusion{};
   double noise_arm_p50_N = 0, noise_arm_p95_N = 0, noise_arm_p99_N = 0;
   double noise_hand_p50_N = 0, noise_hand_p95_N = 0, noise_hand_p99_N = 0;

@@ -18,7 +18,8 @@ std::string format(const char* fmt, double x) {
 std::string pct(double x) { return format("%.2f %%", 100.0 * x); }
 std::string count(int64_t n) { return std::to_string(n); }
 
-TargetCheck check(std::string metric, double value, double limit, bool at_least, std::string target, std::string measured) {
+TargetCheck check(std::string metric, double value, double limit, bool at_least, std::string target,
+                  std::string measured) {
   TargetCheck c;
   c.metric = std::move(metric);
   c.value = value;
@@ -56,11 +57,12 @@ std::vector<TargetCheck> target_checks(const ContactBenchRun& run, const std::ve
   judge(recall, "%.2f points", 100.0);
   recall.why = count(m.missed_10N_hidden) + " of the " + count(m.missed_10N) +
                " missed events of >= 10 N are arm contacts whose " + under + " in every cycle; over the " +
-               count(m.events_10N_observable) + " events that exceed them, recall is " + pct(m.recall_10N_observable) + ".";
+               count(m.events_10N_observable) + " events that exceed them, recall is " + pct(m.recall_10N_observable) +
+               ".";
   out.push_back(recall);
 
   TargetCheck fa = check("false_alarms_per_min_stops", m.false_alarms_per_min_stops, 0.1, false, "<= 0.1",
-                 format("%.3f", m.false_alarms_per_min_stops) + " / min");
+                         format("%.3f", m.false_alarms_per_min_stops) + " / min");
   judge(fa, "%.3f / min", 1.0);
   fa.why = count(m.false_alarms) + " false alarms in " + format("%.1f", m.free_minutes) +
            " min of contact-free motion, sudden stops included.";
@@ -87,12 +89,13 @@ std::vector<TargetCheck> target_checks(const ContactBenchRun& run, const std::ve
   dir.why = "The true contact force itself, through the same haptic map, scores " + pct(ceiling.all) + " (arm " +
             pct(ceiling.arm) + " / hand " + pct(ceiling.hand) +
             "): the ceiling of an estimator that renders the contact force (Eq. 14), as friction tilts it off the "
-            "normal; the estimate scores arm " + pct(m.direction_arm) + " / hand " + pct(m.direction_hand) + ".";
+            "normal; the estimate scores arm " +
+            pct(m.direction_arm) + " / hand " + pct(m.direction_hand) + ".";
   out.push_back(dir);
 
   // Wall time: the target is for 1,000 episodes of every estimator in one process.
   TargetCheck wall = check("wall_s", run.wall_s, 60.0, false, "<= 60 s for 1000 episodes, all estimators",
-                   format("%.1f s", run.wall_s));
+                           format("%.1f s", run.wall_s));
   auto sorted = [](std::vector<std::string> v) {
     std::sort(v.begin(), v.end());
     return v;

@@ -15,15 +15,15 @@
 namespace haptel::bench {
 
 struct TargetCheck {
-  std::string metric;        // the metrics.json key, or wall_s
-  double value = 0;          // this run's figure, in the key's unit (NaN when undefined)
-  double limit = 0;          // the target's bound, same unit
-  bool at_least = true;      // the figure must be >= limit (else <=)
-  std::string target;        // the bound as text, e.g. ">= 99 %"
-  std::string measured;      // the figure as text, e.g. "98.40 %"
-  std::optional<bool> met;   // empty: this run cannot tell (e.g. wall time of a run of other size)
-  std::string margin;        // "missed by 0.60 points"; empty when met
-  std::string why;           // the measured reason, from this run's counts
+  std::string metric;       // the metrics.json key, or wall_s
+  double value = 0;         // this run's figure, in the key's unit (NaN when undefined)
+  double limit = 0;         // the target's bound, same unit
+  bool at_least = true;     // the figure must be >= limit (else <=)
+  std::string target;       // the bound as text, e.g. ">= 99 %"
+  std::string measured;     // the figure as text, e.g. "98.40 %"
+  std::optional<bool> met;  // empty: this run cannot tell (e.g. wall time of a run of other size)
+  std::string margin;       // "missed by 0.60 points"; empty when met
+  std::string why;          // the measured reason, from this run's counts
 };
 
 // The targets of the estimator named momentum_observer; empty when the run did not score it.

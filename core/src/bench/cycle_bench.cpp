@@ -45,8 +45,8 @@ haptel_hand_sample hand_at(double t) {
   return h;
 }
 
-// What the robot reports (quasi-static: inertia not modelled): motors holding g(q) + F(q̇), the sensor carrying the hand and,
-// every other second, a 10 N contact on it (so the haptic map and τ_e have work to do).
+// What the robot reports (quasi-static: inertia not modelled): motors holding g(q) + F(q̇), the sensor carrying the hand
+// and, every other second, a 10 N contact on it (so the haptic map and τ_e have work to do).
 haptel_robot_state robot_state(const model::RobotModel& model, const Vector6& q, const Vector6& qd, double t) {
   haptel_robot_state s{};
   s.struct_size = sizeof s;
@@ -61,8 +61,7 @@ haptel_robot_state robot_state(const model::RobotModel& model, const Vector6& q,
   Vector6 friction;
   const Vector6 L = (Vector6() << 7.8, 11.0, 8.0, 2.0, 2.0, 2.0).finished();
   for (int i = 0; i < 6; ++i) friction[i] = 2.0 * L[i] / (1.0 + std::exp(-50.0 * qd[i])) - L[i];
-  const Vector6 tau =
-      model.gravity(q) + friction - model.jacobian(model::Frame::Sensor, q).transpose() * w_contact_B;
+  const Vector6 tau = model.gravity(q) + friction - model.jacobian(model::Frame::Sensor, q).transpose() * w_contact_B;
   const Vector3d weight_S = T_B_S.linear().transpose() * (model.hand_mass_kg() * Vector3d(0, 0, -9.81));
   const Matrix3d Rt = T_B_S.linear().transpose();
   const Vector3d f_S = weight_S + Rt * w_contact_B.head<3>();
@@ -87,15 +86,16 @@ CycleTiming summarise(std::vector<double>& us, std::uint64_t allocs, bool counte
   if (us.empty()) return t;
   std::sort(us.begin(), us.end());
   t.median_us = us[us.size() / 2];
-  t.p99_us = us[std::min(us.size() - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(us.size()))) - 1)];
+  t.p99_us =
+      us[std::min(us.size() - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(us.size()))) - 1)];
   t.max_us = us.back();
   t.heap_allocs_per_cycle = counted ? static_cast<double>(allocs) / static_cast<double>(us.size()) : -1.0;
   return t;
 }
 
 // One run of the closed loop; `baseline` adds the paper's full LMA solve per cycle and follows it.
-CycleTiming run(const BenchCycleOptions& o, const model::RobotModel& model, const config::Values& values,
-                bool baseline, int& ik_failures, double& track_error, int& safety_stops) {
+CycleTiming run(const BenchCycleOptions& o, const model::RobotModel& model, const config::Values& values, bool baseline,
+                int& ik_failures, double& track_error, int& safety_stops) {
   const std::unique_ptr<Pipeline> pipeline = make_pipeline(values, model);
   const double kp = read_pipeline_config(values).ik.kp;
   KDL::ChainIkSolverPos_LMA lma(model.kdl_chain());
@@ -154,10 +154,12 @@ CycleTiming run(const BenchCycleOptions& o, const model::RobotModel& model, cons
 void print_timing_json(const CycleTiming& t, std::ostream& out) {
   char buf[256];
   if (t.heap_allocs_per_cycle >= 0)
-    std::snprintf(buf, sizeof buf, "\"median_us\": %.3f, \"p99_us\": %.3f, \"max_us\": %.3f, \"heap_allocs_per_cycle\": %.4g",
+    std::snprintf(buf, sizeof buf,
+                  "\"median_us\": %.3f, \"p99_us\": %.3f, \"max_us\": %.3f, \"heap_allocs_per_cycle\": %.4g",
                   t.median_us, t.p99_us, t.max_us, t.heap_allocs_per_cycle);
   else
-    std::snprintf(buf, sizeof buf, "\"median_us\": %.3f, \"p99_us\": %.3f, \"max_us\": %.3f, \"heap_allocs_per_cycle\": null",
+    std::snprintf(buf, sizeof buf,
+                  "\"median_us\": %.3f, \"p99_us\": %.3f, \"max_us\": %.3f, \"heap_allocs_per_cycle\": null",
                   t.median_us, t.p99_us, t.max_us);
   out << buf;
 }
@@ -166,8 +168,8 @@ void print_timing_text(const char* name, const CycleTiming& t, std::ostream& out
   char buf[256];
   char allocs[32] = "not measured";
   if (t.heap_allocs_per_cycle >= 0) std::snprintf(allocs, sizeof allocs, "%.4g", t.heap_allocs_per_cycle);
-  std::snprintf(buf, sizeof buf, "%-34s median_us %8.2f  p99_us %8.2f  max_us %8.2f  heap_allocs_per_cycle %s\n",
-                name, t.median_us, t.p99_us, t.max_us, allocs);
+  std::snprintf(buf, sizeof buf, "%-34s median_us %8.2f  p99_us %8.2f  max_us %8.2f  heap_allocs_per_cycle %s\n", name,
+                t.median_us, t.p99_us, t.max_us, allocs);
   out << buf;
 }
 

@@ -33,10 +33,10 @@ struct CycleTiming {
 
 struct BenchCycleResult {
   CycleTiming haptel;
-  CycleTiming baseline;      // paper: full KDL LMA solve per cycle
-  int baseline_ik_failures = 0;  // LMA solves that did not reach its tolerance
+  CycleTiming baseline;                                         // paper: full KDL LMA solve per cycle
+  int baseline_ik_failures = 0;                                 // LMA solves that did not reach its tolerance
   double haptel_track_error_m = 0, baseline_track_error_m = 0;  // mean |p_D − p_E|, sanity of both loops
-  int safety_stops = 0;  // cycles the safety monitor stopped (0 for a valid run)
+  int safety_stops = 0;                                         // cycles the safety monitor stopped (0 for a valid run)
   double ratio_median() const { return baseline.median_us / haptel.median_us; }
   double ratio_p99() const { return baseline.p99_us / haptel.p99_us; }
 };

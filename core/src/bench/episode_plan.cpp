@@ -83,7 +83,9 @@ Eigen::Vector3d support_point(const truth::Primitive& p, const Eigen::Isometry3d
       if (p.kind == truth::Primitive::Capsule) s_G = Eigen::Vector3d(0, 0, (d_G.z() >= 0 ? 0.5 : -0.5) * h) + r * d_G;
       break;
     }
-    case truth::Primitive::Sphere: s_G = p.size.x() * d_G; break;
+    case truth::Primitive::Sphere:
+      s_G = p.size.x() * d_G;
+      break;
   }
   return T_B_G * s_G;
 }
@@ -143,9 +145,12 @@ Eigen::Vector3d rpy_of(const Eigen::Matrix3d& R) {
 
 const char* kind_name(EpisodeKind kind) {
   switch (kind) {
-    case EpisodeKind::Scripted: return "scripted";
-    case EpisodeKind::Obstacle: return "obstacle";
-    case EpisodeKind::Free: return "free";
+    case EpisodeKind::Scripted:
+      return "scripted";
+    case EpisodeKind::Obstacle:
+      return "obstacle";
+    case EpisodeKind::Free:
+      return "free";
   }
   return "?";
 }
@@ -196,7 +201,9 @@ Vector6 EpisodePlan::position(double t) const {
   return last ? last->run_on(t) : q0;
 }
 
-uint64_t EpisodePlan::backend_seed() const { return splitmix64(seed ^ splitmix64(static_cast<uint64_t>(index) + 0x5EEDull)); }
+uint64_t EpisodePlan::backend_seed() const {
+  return splitmix64(seed ^ splitmix64(static_cast<uint64_t>(index) + 0x5EEDull));
+}
 
 struct EpisodePlanner::Impl {
   const model::RobotModel& model;
@@ -399,22 +406,23 @@ struct EpisodePlanner::Impl {
         for (int i = 0; i < static_cast<int>(shapes.size()); ++i)
           if (shapes[static_cast<std::size_t>(i)].link == link) own.push_back(i);
         if (own.empty()) continue;
-        const auto& shape = shapes[static_cast<std::size_t>(own[static_cast<std::size_t>(rng.below(static_cast<int>(own.size())))])];
+        const auto& shape =
+            shapes[static_cast<std::size_t>(own[static_cast<std::size_t>(rng.below(static_cast<int>(own.size())))])];
         Eigen::Vector3d x_G = Eigen::Vector3d::Zero(), n_G = Eigen::Vector3d::UnitZ();
         surface_point(rng, shape.primitive, x_G, n_G);
         const Eigen::Vector3d p_L = shape.T_L_G * x_G;
         const Eigen::Vector3d n_L = shape.T_L_G.linear() * n_G;
         // After 30 refusals the magnitude comes from the lower half of the range.
-        const double magnitude = rng.uniform(cfg.force_min_N, attempt < 30 ? cfg.force_max_N
-                                                                        : 0.5 * (cfg.force_min_N + cfg.force_max_N));
+        const double magnitude =
+            rng.uniform(cfg.force_min_N, attempt < 30 ? cfg.force_max_N : 0.5 * (cfg.force_min_N + cfg.force_max_N));
         const double tilt = rng.uniform(0.0, 50.0 * kPi / 180.0);
         const Eigen::Vector3d t1 = any_orthogonal(n_L);
         const double spin = rng.uniform(0.0, 2 * kPi);
         const Eigen::Vector3d tangent = std::cos(spin) * t1 + std::sin(spin) * n_L.cross(t1);
         const Eigen::Vector3d dir_L = -(std::cos(tilt) * n_L + std::sin(tilt) * tangent);  // into the surface
         const double start = align(rng.uniform(plan.warmup_s + 0.2, plan.duration_s - 0.35));
-        const double end = align(std::min(start + rng.uniform(cfg.force_duration_min_s, cfg.force_duration_max_s),
-                                          plan.duration_s - 0.1));
+        const double end = align(
+            std::min(start + rng.uniform(cfg.force_duration_min_s, cfg.force_duration_max_s), plan.duration_s - 0.1));
         if (end - start < cfg.force_duration_min_s - 1e-9) continue;
         // The force is constant in B: fix its direction from the link's pose at the onset.
         const Eigen::Isometry3d T_B_L0 = fk(plan.position(start))[static_cast<std::size_t>(link)];
@@ -501,7 +509,8 @@ struct EpisodePlanner::Impl {
       R.col(1) = dir.cross(x);
       R = R * Eigen::AngleAxisd(rng.uniform(0.0, kPi), Eigen::Vector3d::UnitZ()).toRotationMatrix();
       ob.T_B_O.linear() = R;
-      const Eigen::Vector3d offset = R.col(0) * rng.uniform(-0.2, 0.2) * ob.size.x() + R.col(1) * rng.uniform(-0.2, 0.2) * ob.size.y();
+      const Eigen::Vector3d offset =
+          R.col(0) * rng.uniform(-0.2, 0.2) * ob.size.x() + R.col(1) * rng.uniform(-0.2, 0.2) * ob.size.y();
       ob.T_B_O.translation() = lead + 0.5 * thickness * dir + offset;
       truth::SceneShape shape;
       shape.name = ob.name;
@@ -579,7 +588,7 @@ EpisodePlan EpisodePlanner::plan(uint64_t seed, int index, int attempt) const {
   plan.duration_s = p.cfg.episode_s;
   plan.warmup_s = p.cfg.warmup_s;
   const double u = rng.uniform();
-  plan.kind = u < p.cfg.share_scripted ? EpisodeKind::Scripted
+  plan.kind = u < p.cfg.share_scripted                          ? EpisodeKind::Scripted
               : u < p.cfg.share_scripted + p.cfg.share_obstacle ? EpisodeKind::Obstacle
                                                                 : EpisodeKind::Free;
   for (int draw = 0;; ++draw) {
@@ -629,15 +638,15 @@ std::string scene_yaml(const EpisodePlan& plan, const truth::SceneShape& table) 
   if (!plan.obstacles.empty()) {
     y << "objects:\n";
     for (const auto& o : plan.obstacles)
-      y << "  - {name: " << o.name << ", shape: box, size: " << vec(o.size) << ", pose: {xyz: "
-        << vec(o.T_B_O.translation()) << ", rpy: " << vec(rpy_of(o.T_B_O.linear())) << "}, material: " << o.material
-        << ", static: true}\n";
+      y << "  - {name: " << o.name << ", shape: box, size: " << vec(o.size)
+        << ", pose: {xyz: " << vec(o.T_B_O.translation()) << ", rpy: " << vec(rpy_of(o.T_B_O.linear()))
+        << "}, material: " << o.material << ", static: true}\n";
   }
   if (!plan.forces.empty()) {
     y << "forces:\n";
     for (const auto& f : plan.forces)
-      y << "  - {link: " << f.link << ", point: " << vec(f.p_L) << ", force: " << vec(f.f_B) << ", start: " << fmt(f.start_s)
-        << ", end: " << fmt(f.end_s) << "}\n";
+      y << "  - {link: " << f.link << ", point: " << vec(f.p_L) << ", force: " << vec(f.f_B)
+        << ", start: " << fmt(f.start_s) << ", end: " << fmt(f.end_s) << "}\n";
   }
   return y.str();
 }

@@ -56,7 +56,7 @@ struct Move {
 
 struct PlannedForce {
   std::string link;
-  int link_index = -1;                          // in RobotModel::link_names()
+  int link_index = -1;                            // in RobotModel::link_names()
   Eigen::Vector3d p_L = Eigen::Vector3d::Zero();  // application point in the link frame, m
   Eigen::Vector3d f_B = Eigen::Vector3d::Zero();  // N
   double start_s = 0.0, end_s = 0.0;
@@ -94,17 +94,17 @@ struct PlannerSettings {
   double period_s = 0.008;
   double episode_s = 3.5;
   double warmup_s = 0.3;
-  double ee_speed_max = 0.5;        // m/s, peak end-effector speed of a move (teleoperation reaches up to 0.5 m/s)
-  double ee_speed_min = 0.05;       // m/s
+  double ee_speed_max = 0.5;         // m/s, peak end-effector speed of a move (teleoperation reaches up to 0.5 m/s)
+  double ee_speed_min = 0.05;        // m/s
   double approach_speed_max = 0.25;  // m/s, moves into an obstacle
-  double joint_accel_max = 10.0;    // rad/s², planned (the servo's ramp is 15 rad/s²)
-  double servo_accel = 15.0;        // rad/s², the backend's velocity ramp (max_joint_accel)
-  double sudden_stop_share = 0.4;   // of the moves
+  double joint_accel_max = 10.0;     // rad/s², planned (the servo's ramp is 15 rad/s²)
+  double servo_accel = 15.0;         // rad/s², the backend's velocity ramp (max_joint_accel)
+  double sudden_stop_share = 0.4;    // of the moves
   double force_min_N = 5.0, force_max_N = 60.0;
   double force_duration_min_s = 0.1, force_duration_max_s = 1.0;
   double share_scripted = 0.45, share_obstacle = 0.35;  // the rest: free motion
-  double depth_min_m = 0.004, depth_max_m = 0.016;        // soft obstacle penetration
-  double hold_min_s = 0.2, hold_max_s = 0.8;              // pressing against an obstacle
+  double depth_min_m = 0.004, depth_max_m = 0.016;      // soft obstacle penetration
+  double hold_min_s = 0.2, hold_max_s = 0.8;            // pressing against an obstacle
   // Scripted forces are placed so the planned joint torques stay below this share of the protective-stop
   // limits (42 N·m joints 1-3, 10 N·m joints 4-6): the benchmark measures estimation, not stops.
   double torque_share = 0.8;
@@ -117,8 +117,8 @@ struct PlannerSettings {
 // Plans episodes. Holds its own collision world and uses `model` for kinematics: one planner per thread.
 class EpisodePlanner {
  public:
-  EpisodePlanner(const model::RobotModel& model, std::vector<truth::RobotShape> robot_shapes,
-                 truth::SceneShape table, const PlannerSettings& settings);
+  EpisodePlanner(const model::RobotModel& model, std::vector<truth::RobotShape> robot_shapes, truth::SceneShape table,
+                 const PlannerSettings& settings);
   ~EpisodePlanner();
   EpisodePlanner(const EpisodePlanner&) = delete;
   EpisodePlanner& operator=(const EpisodePlanner&) = delete;

@@ -36,7 +36,8 @@ std::string resolve(const std::string& path, const std::string& assets) {
     if (fs::exists(fs::path(assets) / p, ec)) return (fs::path(assets) / p).string();
     if (fs::exists(fs::path(assets) / "scenes" / p, ec)) return (fs::path(assets) / "scenes" / p).string();
   }
-  throw std::runtime_error("scene '" + path + "' not found (looked in the working folder, " + assets + " and " + assets + "/scenes)");
+  throw std::runtime_error("scene '" + path + "' not found (looked in the working folder, " + assets + " and " +
+                           assets + "/scenes)");
 }
 
 // A temporary folder for the camera's video (and the runtime's log), removed on exit.
@@ -81,7 +82,8 @@ class Sweep {
     const Eigen::Vector3d p_d = has_target_ ? task_path(t, g_r) : lissajous(t, g_r);
     model::Vector6 twist;
     const Eigen::Vector3d e = p_d - T_B_E.translation();
-    twist.head<3>() = e.norm() > 0.05 ? Eigen::Vector3d(0.15 * e.normalized()) : Eigen::Vector3d(3.0 * e);  // ≤ 0.15 m/s
+    twist.head<3>() =
+        e.norm() > 0.05 ? Eigen::Vector3d(0.15 * e.normalized()) : Eigen::Vector3d(3.0 * e);  // ≤ 0.15 m/s
     const Eigen::AngleAxisd err(R_B_E0_ * T_B_E.linear().transpose());
     twist.tail<3>() = 2.0 * err.angle() * err.axis();
     const model::Vector6 qd = model_.jacobian(model::Frame::Tip, q).colPivHouseholderQr().solve(twist);
@@ -109,7 +111,8 @@ class Sweep {
   Eigen::Vector3d lissajous(double t, double& g_r) const {
     const Eigen::Vector3d centre(0.62, 0.0, 0.22);
     const double blend = std::min(1.0, t / 3.0);
-    const Eigen::Vector3d path(centre.x() + 0.14 * std::sin(0.35 * t), centre.y() + 0.26 * std::sin(0.23 * t), centre.z() + 0.07 * std::sin(0.5 * t));
+    const Eigen::Vector3d path(centre.x() + 0.14 * std::sin(0.35 * t), centre.y() + 0.26 * std::sin(0.23 * t),
+                               centre.z() + 0.07 * std::sin(0.5 * t));
     g_r = 0.5 + 0.5 * std::sin(0.6 * t);
     return (1.0 - blend) * p0_ + blend * path;
   }
@@ -193,14 +196,15 @@ SimBenchResult backend_mode(const SimBenchOptions& o, const std::string& scene, 
       for (long long k = 0; r.cycles < target_cycles; ++k) {
         const auto ta = Clock::now();
         if (backend.read_state(s) != HAPTEL_OK) throw std::runtime_error("read_state: " + backend.last_error());
-        const bool touching = backend.has_true_contacts() && backend.true_contacts(contacts.data(), static_cast<uint32_t>(contacts.size())) > 0;
+        const bool touching = backend.has_true_contacts() &&
+                              backend.true_contacts(contacts.data(), static_cast<uint32_t>(contacts.size())) > 0;
         backend_s += std::chrono::duration<double>(Clock::now() - ta).count();
         ++r.cycles;
         r.contact_cycles += touching ? 1 : 0;
         if (s.safety_mode != HAPTEL_SAFETY_NORMAL) {
           char line[160];
-          std::snprintf(line, sizeof line, "%strial %d stopped at %.2f s (%s)", stops.empty() ? "" : "; ", r.trials, static_cast<double>(k + 1) * dt,
-                        s.safety_detail);
+          std::snprintf(line, sizeof line, "%strial %d stopped at %.2f s (%s)", stops.empty() ? "" : "; ", r.trials,
+                        static_cast<double>(k + 1) * dt, s.safety_detail);
           stops += line;
           break;
         }
@@ -242,7 +246,8 @@ constexpr const char* kRuntimeRecording = "recordings/sweep_loop.csv";
 SimBenchResult runtime_mode(const SimBenchOptions& o, const std::string& scene) {
   using Sec = std::chrono::duration<double>;
   SimBenchResult r = accumulating_result("runtime", scene, o);
-  r.motion = o.config.empty() ? std::string(kRuntimeRecording) + " looped (the default config otherwise)" : "the trial config's own input";
+  r.motion = o.config.empty() ? std::string(kRuntimeRecording) + " looped (the default config otherwise)"
+                              : "the trial config's own input";
   double backend_wall = 0;
   // One trial covering the simulated time; should it still end early (success, a stop), the next one
   // starts, as an experiment would.
@@ -287,7 +292,8 @@ SimBenchResult runtime_mode(const SimBenchOptions& o, const std::string& scene) 
     r.setup_s += Sec(first - t_call).count();
     r.loop_s += Sec(last - first).count();
     r.shutdown_s += Sec(t_done - last).count();
-    r.outcome += (r.outcome.empty() ? "" : "; ") + summary.outcome + (summary.outcome_detail.empty() ? "" : " (" + summary.outcome_detail + ")");
+    r.outcome += (r.outcome.empty() ? "" : "; ") + summary.outcome +
+                 (summary.outcome_detail.empty() ? "" : " (" + summary.outcome_detail + ")");
     std::ifstream profile(tmp.path / "bullet_profile.txt");
     std::string line;
     SimBenchResult part;
@@ -302,7 +308,9 @@ SimBenchResult runtime_mode(const SimBenchOptions& o, const std::string& scene) 
       r.backend_other_s += part.backend_other_s;
       double simulated = 0, wall = 0;
       long long steps = 0;
-      if (std::sscanf(line.c_str(), "profile: %lld physics steps, %lf s simulated in %lf s wall", &steps, &simulated, &wall) == 3) backend_wall += wall;
+      if (std::sscanf(line.c_str(), "profile: %lld physics steps, %lf s simulated in %lf s wall", &steps, &simulated,
+                      &wall) == 3)
+        backend_wall += wall;
     }
   }
   r.real_time_factor = r.wall_s > 0 ? r.seconds / r.wall_s : 0;
@@ -320,10 +328,11 @@ bool parse_backend_profile(const std::string& line, SimBenchResult& r) {
   long long steps = 0;
   double simulated = 0, wall = 0, physics = 0, per_step = 0, render = 0, video = 0, other = 0;
   int frames = 0;
-  const int n = std::sscanf(line.c_str(),
-                            "profile: %lld physics steps, %lf s simulated in %lf s wall; physics %lf s (%lf us/step), camera render %lf s "
-                            "+ video %lf s (%d frames), bookkeeping %lf s",
-                            &steps, &simulated, &wall, &physics, &per_step, &render, &video, &frames, &other);
+  const int n = std::sscanf(
+      line.c_str(),
+      "profile: %lld physics steps, %lf s simulated in %lf s wall; physics %lf s (%lf us/step), camera render %lf s "
+      "+ video %lf s (%d frames), bookkeeping %lf s",
+      &steps, &simulated, &wall, &physics, &per_step, &render, &video, &frames, &other);
   if (n != 9) return false;
   r.backend_profile = line;
   r.physics_steps = steps;
@@ -354,41 +363,52 @@ void print_sim_bench(const SimBenchResult& r, bool json, std::ostream& out) {
       }
       return e;
     };
-    std::snprintf(buf, sizeof buf,
-                  "{\"mode\": \"%s\", \"scene\": \"%s\", \"camera\": %s, \"simulated_s\": %.3f, \"wall_s\": %.4f, "
-                  "\"real_time_factor\": %.2f, \"physics_steps\": %lld, \"physics_s\": %.4f, \"physics_us_per_step\": %.2f, "
-                  "\"camera_render_s\": %.4f, \"camera_video_s\": %.4f, \"camera_frames\": %d, \"backend_other_s\": %.4f, "
-                  "\"outside_backend_s\": %.4f, \"contact_cycles\": %lld, \"cycles\": %lld, \"trials\": %d, \"motion\": \"%s\", \"outcome\": \"%s\", "
-                  "\"setup_s\": %.4f, \"loop_s\": %.4f, \"shutdown_s\": %.4f, \"steady_real_time_factor\": %.2f, \"backend_s\": %.4f, "
-                  "\"runtime_us_per_cycle\": %.2f, \"machine\": ",
-                  r.mode.c_str(), esc(r.scene).c_str(), r.camera ? "true" : "false", r.seconds, r.wall_s, r.real_time_factor, r.physics_steps,
-                  r.physics_s, r.physics_steps > 0 ? 1e6 * r.physics_s / static_cast<double>(r.physics_steps) : 0.0, r.camera_render_s,
-                  r.camera_video_s, r.camera_frames, r.backend_other_s, r.outside_backend_s, r.contact_cycles, r.cycles, r.trials, r.motion.c_str(),
-                  esc(r.outcome).c_str(), r.setup_s, r.loop_s, r.shutdown_s, r.steady_real_time_factor, r.backend_s, r.runtime_us_per_cycle);
+    std::snprintf(
+        buf, sizeof buf,
+        "{\"mode\": \"%s\", \"scene\": \"%s\", \"camera\": %s, \"simulated_s\": %.3f, \"wall_s\": %.4f, "
+        "\"real_time_factor\": %.2f, \"physics_steps\": %lld, \"physics_s\": %.4f, \"physics_us_per_step\": %.2f, "
+        "\"camera_render_s\": %.4f, \"camera_video_s\": %.4f, \"camera_frames\": %d, \"backend_other_s\": %.4f, "
+        "\"outside_backend_s\": %.4f, \"contact_cycles\": %lld, \"cycles\": %lld, \"trials\": %d, \"motion\": \"%s\", "
+        "\"outcome\": \"%s\", "
+        "\"setup_s\": %.4f, \"loop_s\": %.4f, \"shutdown_s\": %.4f, \"steady_real_time_factor\": %.2f, \"backend_s\": "
+        "%.4f, "
+        "\"runtime_us_per_cycle\": %.2f, \"machine\": ",
+        r.mode.c_str(), esc(r.scene).c_str(), r.camera ? "true" : "false", r.seconds, r.wall_s, r.real_time_factor,
+        r.physics_steps, r.physics_s,
+        r.physics_steps > 0 ? 1e6 * r.physics_s / static_cast<double>(r.physics_steps) : 0.0, r.camera_render_s,
+        r.camera_video_s, r.camera_frames, r.backend_other_s, r.outside_backend_s, r.contact_cycles, r.cycles, r.trials,
+        r.motion.c_str(), esc(r.outcome).c_str(), r.setup_s, r.loop_s, r.shutdown_s, r.steady_real_time_factor,
+        r.backend_s, r.runtime_us_per_cycle);
     out << buf << "\"" << esc(log::machine_text(log::this_machine())) << "\"}\n";
     return;
   }
-  std::snprintf(buf, sizeof buf, "bench sim (%s): %s, camera %s\n  %.2f s simulated in %.3f s wall: real-time factor %.1fx\n", r.mode.c_str(),
-                r.scene.c_str(), r.camera ? "on" : "off", r.seconds, r.wall_s, r.real_time_factor);
+  std::snprintf(buf, sizeof buf,
+                "bench sim (%s): %s, camera %s\n  %.2f s simulated in %.3f s wall: real-time factor %.1fx\n",
+                r.mode.c_str(), r.scene.c_str(), r.camera ? "on" : "off", r.seconds, r.wall_s, r.real_time_factor);
   out << buf;
   if (r.physics_steps > 0) {
     const double total = r.wall_s > 0 ? r.wall_s : 1;
-    std::snprintf(buf, sizeof buf,
-                  "  where the time goes: physics %.3f s (%.0f %%, %.1f us per 1 ms step), camera render %.3f s (%.0f %%, %d frames), "
-                  "video %.3f s (%.0f %%), backend bookkeeping %.3f s (%.0f %%), outside the backend %.3f s (%.0f %%)\n",
-                  r.physics_s, 100 * r.physics_s / total, 1e6 * r.physics_s / static_cast<double>(r.physics_steps), r.camera_render_s,
-                  100 * r.camera_render_s / total, r.camera_frames, r.camera_video_s, 100 * r.camera_video_s / total, r.backend_other_s,
-                  100 * r.backend_other_s / total, r.outside_backend_s, 100 * r.outside_backend_s / total);
+    std::snprintf(
+        buf, sizeof buf,
+        "  where the time goes: physics %.3f s (%.0f %%, %.1f us per 1 ms step), camera render %.3f s (%.0f %%, %d "
+        "frames), "
+        "video %.3f s (%.0f %%), backend bookkeeping %.3f s (%.0f %%), outside the backend %.3f s (%.0f %%)\n",
+        r.physics_s, 100 * r.physics_s / total, 1e6 * r.physics_s / static_cast<double>(r.physics_steps),
+        r.camera_render_s, 100 * r.camera_render_s / total, r.camera_frames, r.camera_video_s,
+        100 * r.camera_video_s / total, r.backend_other_s, 100 * r.backend_other_s / total, r.outside_backend_s,
+        100 * r.outside_backend_s / total);
     out << buf;
   }
   if (r.mode == "backend")
-    out << "  motion: " << r.motion << " in " << r.trials << " trial(s); cycles with a true contact: " << r.contact_cycles << " of " << r.cycles << "\n";
+    out << "  motion: " << r.motion << " in " << r.trials
+        << " trial(s); cycles with a true contact: " << r.contact_cycles << " of " << r.cycles << "\n";
   else {
     std::snprintf(buf, sizeof buf,
-                  "  runtime: setup %.3f s, loop %.3f s (steady state %.1fx: backend %.3f s, the runtime's own work %.1f us per %lld control cycles), "
+                  "  runtime: setup %.3f s, loop %.3f s (steady state %.1fx: backend %.3f s, the runtime's own work "
+                  "%.1f us per %lld control cycles), "
                   "shutdown %.3f s\n  %d trial(s), --fast, %s; cycles with a ground-truth contact: %lld of %lld\n",
-                  r.setup_s, r.loop_s, r.steady_real_time_factor, r.backend_s, r.runtime_us_per_cycle, r.cycles, r.shutdown_s, r.trials,
-                  r.motion.c_str(), r.contact_cycles, r.cycles);
+                  r.setup_s, r.loop_s, r.steady_real_time_factor, r.backend_s, r.runtime_us_per_cycle, r.cycles,
+                  r.shutdown_s, r.trials, r.motion.c_str(), r.contact_cycles, r.cycles);
     out << buf;
   }
   out << "  outcome: " << r.outcome << "\n  machine: " << log::machine_text(log::this_machine()) << "\n";

@@ -22,22 +22,22 @@
 namespace haptel::bench {
 
 struct SimBenchOptions {
-  std::string scene;           // scene YAML (absolute, relative to the working folder, or to the assets)
-  double seconds = 20.0;       // simulated time
-  bool camera = false;         // render the wrist camera (and encode its video)
-  bool runtime = true;         // whole-runtime mode (the figure); false = the backend alone
-  std::string config;          // runtime mode: trial config ("" = the default config)
-  std::string urdf;            // "" = the shipped assets/urdf/ur5.urdf
+  std::string scene;      // scene YAML (absolute, relative to the working folder, or to the assets)
+  double seconds = 20.0;  // simulated time
+  bool camera = false;    // render the wrist camera (and encode its video)
+  bool runtime = true;    // whole-runtime mode (the figure); false = the backend alone
+  std::string config;     // runtime mode: trial config ("" = the default config)
+  std::string urdf;       // "" = the shipped assets/urdf/ur5.urdf
   std::string backend = "bullet";
   uint64_t seed = 1;
 };
 
 struct SimBenchResult {
-  std::string mode;            // "backend" | "runtime"
-  std::string scene;           // resolved path
-  double seconds = 0;          // simulated time covered
+  std::string mode;    // "backend" | "runtime"
+  std::string scene;   // resolved path
+  double seconds = 0;  // simulated time covered
   bool camera = false;
-  double wall_s = 0;           // the timed loop (backend mode) or the whole trial (runtime mode)
+  double wall_s = 0;  // the timed loop (backend mode) or the whole trial (runtime mode)
   double real_time_factor = 0;
   // From the backend's profile (its host log line "profile: ..."); negative when it logged none.
   long long physics_steps = -1;
@@ -47,9 +47,10 @@ struct SimBenchResult {
   std::string backend_profile;   // the raw profile line
   std::string outcome;           // runtime mode: the trial's outcome; backend mode: the protective stops
   long long cycles = 0;          // control periods run
-  long long contact_cycles = 0;  // periods with a contact (backend: a true contact; runtime: the ground truth's gt_arm/gt_hand)
-  std::string motion;            // what drove the arm
-  int trials = 0;                // worlds (backend mode) or trials (runtime mode) run
+  long long contact_cycles =
+      0;               // periods with a contact (backend: a true contact; runtime: the ground truth's gt_arm/gt_hand)
+  std::string motion;  // what drove the arm
+  int trials = 0;      // worlds (backend mode) or trials (runtime mode) run
   // Runtime mode: where the wall time goes. wall_s = setup_s + loop_s + shutdown_s.
   double setup_s = 0, loop_s = 0, shutdown_s = 0;
   double steady_real_time_factor = 0;  // seconds / loop_s: the rate once running

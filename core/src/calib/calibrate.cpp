@@ -51,10 +51,12 @@ CalibrationResult calibrate(plugin::BackendInstance& backend, double period_s, c
   state.struct_size = sizeof state;
   auto read = [&] {
     const haptel_status st = backend.read_state(state);
-    if (st != HAPTEL_OK) throw CalibrationError("calibration: read_state [" + std::string(plugin::status_name(st)) + "]: " + backend.last_error());
+    if (st != HAPTEL_OK)
+      throw CalibrationError("calibration: read_state [" + std::string(plugin::status_name(st)) +
+                             "]: " + backend.last_error());
     if (state.safety_mode != HAPTEL_SAFETY_NORMAL)
-      throw CalibrationError(std::string("calibration: the robot stopped (safety mode ") + std::to_string(state.safety_mode) +
-                             "): " + state.safety_detail);
+      throw CalibrationError(std::string("calibration: the robot stopped (safety mode ") +
+                             std::to_string(state.safety_mode) + "): " + state.safety_detail);
   };
   read();
   const Vector6 q_start = Eigen::Map<const Vector6>(state.q);
@@ -70,9 +72,11 @@ CalibrationResult calibrate(plugin::BackendInstance& backend, double period_s, c
     else
       std::snprintf(what, sizeof what, "within %.1f cm of", clearance.distance_m * 100.0);
     char when[96];
-    std::snprintf(when, sizeof when, " at t = %.2f s (need %.1f cm clearance)", clearance.t_s, options.clearance_m * 100.0);
+    std::snprintf(when, sizeof when, " at t = %.2f s (need %.1f cm clearance)", clearance.t_s,
+                  options.clearance_m * 100.0);
     throw CalibrationError("calibration: the planned motion would bring link '" + clearance.link + "' " + what + " '" +
-                           clearance.object + "'" + when + ": change --home/--amplitude or clear the workspace; nothing moved");
+                           clearance.object + "'" + when +
+                           ": change --home/--amplitude or clear the workspace; nothing moved");
   }
 
   std::vector<CalibrationSample> samples;
@@ -85,8 +89,9 @@ CalibrationResult calibrate(plugin::BackendInstance& backend, double period_s, c
     const double tracking = (motion.position(t) - q).cwiseAbs().maxCoeff();
     result.max_tracking_error_rad = std::max(result.max_tracking_error_rad, tracking);
     if (tracking > options.max_tracking_error_rad)
-      throw CalibrationError("calibration: tracking error " + std::to_string(tracking) + " rad at t = " + std::to_string(t) +
-                             " s (limit " + std::to_string(options.max_tracking_error_rad) + " rad): is the arm blocked?");
+      throw CalibrationError("calibration: tracking error " + std::to_string(tracking) +
+                             " rad at t = " + std::to_string(t) + " s (limit " +
+                             std::to_string(options.max_tracking_error_rad) + " rad): is the arm blocked?");
     if (backend.has_true_contacts()) {
       const uint32_t n = backend.true_contacts(contacts.data(), static_cast<uint32_t>(contacts.size()));
       if (n > 0)
@@ -110,7 +115,9 @@ CalibrationResult calibrate(plugin::BackendInstance& backend, double period_s, c
     const Vector6 qd_cmd = motion.command(t + period_s, q);
     for (int j = 0; j < 6; ++j) cmd.qd[j] = qd_cmd[j];
     const haptel_status ws = backend.write_command(cmd);
-    if (ws != HAPTEL_OK) throw CalibrationError("calibration: write_command [" + std::string(plugin::status_name(ws)) + "]: " + backend.last_error());
+    if (ws != HAPTEL_OK)
+      throw CalibrationError("calibration: write_command [" + std::string(plugin::status_name(ws)) +
+                             "]: " + backend.last_error());
     ++result.cycles;
     read();
   }
@@ -135,20 +142,21 @@ std::string calibration_yaml(const CalibrationResult& r, const std::string& sour
   std::ostringstream s;
   s << "# haptel calibrate: the estimator's joint model identified on " << source << "\n"
     << "# " << r.fit.samples << " samples of a " << r.cycles << "-cycle contact-free motion; planned clearance "
-    << std::setprecision(3) << r.min_clearance_m * 100.0 << " cm, max tracking error " << r.max_tracking_error_rad << " rad\n"
+    << std::setprecision(3) << r.min_clearance_m * 100.0 << " cm, max tracking error " << r.max_tracking_error_rad
+    << " rad\n"
     << "# fit residual RMS per joint (N·m): " << joint_list(r.fit.residual_rms_Nm) << "\n"
     << "# motor torque RMS per joint (N·m): " << joint_list(r.fit.torque_rms_Nm) << "\n"
     << "# K_tau relative standard error per joint: " << joint_list(r.fit.k_tau_se) << "\n"
-    << "# hand on the wrist sensor: " << std::setprecision(4) << r.hand.mass_kg << " kg, CoG in S " << r.hand.cog_S.transpose()
-    << " m, sensor offset " << joint_list(r.hand.offset_S) << " (force fit RMS " << r.hand.residual_rms_N << " N)\n";
+    << "# hand on the wrist sensor: " << std::setprecision(4) << r.hand.mass_kg << " kg, CoG in S "
+    << r.hand.cog_S.transpose() << " m, sensor offset " << joint_list(r.hand.offset_S) << " (force fit RMS "
+    << r.hand.residual_rms_N << " N)\n";
   std::string kept;
   for (int j = 0; j < 6; ++j)
     if (!r.fit.k_tau_fitted[static_cast<std::size_t>(j)]) kept += (kept.empty() ? "" : ", ") + std::to_string(j + 1);
   if (!kept.empty())
     s << "# K_tau of joint(s) " << kept << " kept at the config's value (too little rigid-body torque to identify it;\n"
       << "# their friction is fitted in that K_tau's torque units)\n";
-  s
-    << "# Use: haptel run CONFIG --calibration THIS_FILE (or copy the keys into the config's estimation block).\n"
+  s << "# Use: haptel run CONFIG --calibration THIS_FILE (or copy the keys into the config's estimation block).\n"
     << "estimation:\n";
   for (const auto& [key, value] : calibration_values(r.fit))
     s << "  " << key.substr(key.find('.') + 1) << ": [" << value << "]\n";

@@ -21,9 +21,9 @@ namespace haptel::calib {
 struct CalibrationOptions {
   ExcitationSettings excitation;
   JointFitSettings fit;
-  double clearance_m = 0.02;            // minimum link-to-scene distance of the planned motion (the
-                                        // UR5 upper arm stands 2.9 cm above its table when upright)
-  double max_tracking_error_rad = 0.05; // per joint, while moving
+  double clearance_m = 0.02;             // minimum link-to-scene distance of the planned motion (the
+                                         // UR5 upper arm stands 2.9 cm above its table when upright)
+  double max_tracking_error_rad = 0.05;  // per joint, while moving
 };
 
 struct CalibrationResult {

@@ -45,10 +45,12 @@ CalibrationResult calibrate_trial_backend(const std::string& config_path, const 
   plugin::BackendInstance backend(*resolved.info, host.host(), resolved.params);
   haptel_backend_info info{};
   backend.configure(info);
-  if (info.n_joints != 6) throw CalibrationError("backend '" + backend_name + "' has " + std::to_string(info.n_joints) + " joints, not 6");
+  if (info.n_joints != 6)
+    throw CalibrationError("backend '" + backend_name + "' has " + std::to_string(info.n_joints) + " joints, not 6");
   backend.activate();
   CalibrationOptions o = options;
-  o.fit.k_tau_nominal = stages::read_pipeline_config(cfg.values).estimation.k_tau;  // kept where K_τ is not identifiable
+  o.fit.k_tau_nominal =
+      stages::read_pipeline_config(cfg.values).estimation.k_tau;  // kept where K_τ is not identifiable
   const CalibrationResult result = calibrate(backend, static_cast<double>(info.period_ns) * 1e-9, model, truth, o);
   backend.deactivate();
   return result;
@@ -71,8 +73,10 @@ std::vector<std::string> calibration_overrides_from_file(const std::string& path
   for (const auto& kv : root["estimation"]) {
     const std::string key = kv.first.as<std::string>();
     const std::string where = path + ":" + std::to_string(kv.first.Mark().line + 1) + ": estimation." + key;
-    if (!allowed.contains(key)) throw CalibrationError(where + ": unknown key (expected k_tau, friction_L or friction_viscous)");
-    if (!kv.second.IsSequence() || kv.second.size() != 6) throw CalibrationError(where + ": expected a list of 6 numbers");
+    if (!allowed.contains(key))
+      throw CalibrationError(where + ": unknown key (expected k_tau, friction_L or friction_viscous)");
+    if (!kv.second.IsSequence() || kv.second.size() != 6)
+      throw CalibrationError(where + ": expected a list of 6 numbers");
     std::string list;
     for (const auto& x : kv.second) {
       try {

@@ -40,7 +40,8 @@ Vector6 Excitation::position(double t) const {
   const double u = std::min(t, end_s()) - t_approach_;
   const double envelope = std::min(blend(u / s_.fade_s), blend((s_.duration_s - u) / s_.fade_s));
   Vector6 q = s_.home;
-  for (int i = 0; i < 6; ++i) q[i] += envelope * s_.amplitude[i] * std::sin(2.0 * std::numbers::pi * s_.frequency[i] * u);
+  for (int i = 0; i < 6; ++i)
+    q[i] += envelope * s_.amplitude[i] * std::sin(2.0 * std::numbers::pi * s_.frequency[i] * u);
   return q;
 }
 

@@ -20,12 +20,12 @@ struct ExcitationSettings {
   // Upper arm up, forearm 0.37 rad above horizontal, palm down: from here every default
   // swing below keeps 2 cm from the table (checked by check_clearance before anything moves).
   Vector6 home = (Vector6() << 0.0, -1.5708, 1.2, 0.37, 1.5708, -1.5708).finished();  // rad
-  Vector6 amplitude = (Vector6() << 0.6, 0.35, 0.35, 0.7, 0.7, 0.9).finished();      // rad
+  Vector6 amplitude = (Vector6() << 0.6, 0.35, 0.35, 0.7, 0.7, 0.9).finished();       // rad
   Vector6 frequency = (Vector6() << 0.17, 0.23, 0.29, 0.31, 0.37, 0.41).finished();   // Hz
-  double duration_s = 30.0;    // of the swinging, fades included
-  double fade_s = 3.0;         // amplitude ramps 0 -> 1 and back (min-jerk)
-  double approach_speed = 0.3; // rad/s, mean speed of the move to home (at least 2 s)
-  double position_gain = 2.0;  // 1/s, position correction of the velocity command
+  double duration_s = 30.0;                                                           // of the swinging, fades included
+  double fade_s = 3.0;          // amplitude ramps 0 -> 1 and back (min-jerk)
+  double approach_speed = 0.3;  // rad/s, mean speed of the move to home (at least 2 s)
+  double position_gain = 2.0;   // 1/s, position correction of the velocity command
 };
 
 class Excitation {

@@ -1,8 +1,8 @@
 #include "calib/joint_fit.hpp"
 
 #include <Eigen/QR>
-#include <array>
 #include <Eigen/SVD>
+#include <array>
 #include <cmath>
 
 namespace haptel::calib {
@@ -47,8 +47,8 @@ HandPayload fit_hand_payload(const model::RobotModel& model, const std::vector<C
   p.offset_S = x.head<6>();
   p.mass_kg = x[6];
   if (!(p.mass_kg > 0.0))
-    throw CalibrationError("calibration: the wrist sensor shows no hand weight (fitted mass " + std::to_string(p.mass_kg) +
-                           " kg): is the sensor connected and the wrist turning?");
+    throw CalibrationError("calibration: the wrist sensor shows no hand weight (fitted mass " +
+                           std::to_string(p.mass_kg) + " kg): is the sensor connected and the wrist turning?");
   p.cog_S = x.tail<3>() / p.mass_kg;
   double sq = 0.0;
   const Eigen::VectorXd r = A * x - y;
@@ -57,14 +57,15 @@ HandPayload fit_hand_payload(const model::RobotModel& model, const std::vector<C
   return p;
 }
 
-JointFit fit_joint_model(const model::RobotModel& model, const Vector6& offset_S, const std::vector<CalibrationSample>& samples,
-                         const JointFitSettings& settings) {
+JointFit fit_joint_model(const model::RobotModel& model, const Vector6& offset_S,
+                         const std::vector<CalibrationSample>& samples, const JointFitSettings& settings) {
   const model::RobotModel arm = model.with_hand_mass(0.0);
   const int h = settings.derivative_half_width;
   if (h < 1) throw CalibrationError("calibration: derivative_half_width must be at least 1");
   const int n = static_cast<int>(samples.size()) - 2 * h;
-  if (n < 200) throw CalibrationError("calibration: " + std::to_string(samples.size()) + " samples, need at least " +
-                                      std::to_string(200 + 2 * h) + " (a longer motion)");
+  if (n < 200)
+    throw CalibrationError("calibration: " + std::to_string(samples.size()) + " samples, need at least " +
+                           std::to_string(200 + 2 * h) + " (a longer motion)");
   // Rigid-body torques at every interior sample.
   Eigen::MatrixXd tau_rigid(n, 6);
   for (int k = 0; k < n; ++k) {
@@ -130,7 +131,8 @@ JointFit fit_joint_model(const model::RobotModel& model, const Vector6& offset_S
     fit.k_tau_fitted[static_cast<std::size_t>(j)] = x[0] > 0.0 && fit.k_tau_se[j] <= settings.max_k_tau_se;
     if (!fit.k_tau_fitted[static_cast<std::size_t>(j)]) {
       const double k = settings.k_tau_nominal[j];
-      if (!(k > 0.0)) throw CalibrationError("calibration: joint " + std::to_string(j + 1) + ": nominal K_tau must be positive");
+      if (!(k > 0.0))
+        throw CalibrationError("calibration: joint " + std::to_string(j + 1) + ": nominal K_tau must be positive");
       const Eigen::VectorXd target = y - A.col(0) / k;
       x = fit_with({false, true, true}, target);
       x[0] = 1.0 / k;

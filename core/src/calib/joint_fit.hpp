@@ -4,10 +4,10 @@
 // (Eq. 3, the manipulator equation without contacts, Eq. 12's sigmoid written as a tanh, plus the
 // viscous term). As in the momentum observer, the rigid-body model is the arm up to the wrist sensor
 // (subscript a: the URDF model with the hand's mass taken out) and the hand's load comes from the sensor
-// (w_load = R_B_S (w_S − offset), on the arm at S, offset from fit_hand_payload), so a hand that differs from its nominal model, swings on
-// its soft wrist or carries fingers does not bias K_τ. Per joint the unknowns (K_τi, L_i, b_i) enter
-// linearly: one small least-squares problem per joint.
-// q̈ is the central difference of the measured q̇ over ±h samples (offline, so it need not be causal).
+// (w_load = R_B_S (w_S − offset), on the arm at S, offset from fit_hand_payload), so a hand that differs from its
+// nominal model, swings on its soft wrist or carries fingers does not bias K_τ. Per joint the unknowns (K_τi, L_i, b_i)
+// enter linearly: one small least-squares problem per joint. q̈ is the central difference of the measured q̇ over ±h
+// samples (offline, so it need not be causal).
 //
 // What makes the problem well posed is the motion (excitation.hpp): gravity and inertia torques that
 // vary, and both directions at a range of speeds. A joint whose regressors are (nearly) collinear is
@@ -38,13 +38,13 @@ struct CalibrationSample {
 };
 
 struct JointFitSettings {
-  double friction_slope = 50.0;  // s/rad, Eq. 12's k (kept fixed: the paper's)
-  int derivative_half_width = 2; // h of the q̈ central difference, samples
+  double friction_slope = 50.0;   // s/rad, Eq. 12's k (kept fixed: the paper's)
+  int derivative_half_width = 2;  // h of the q̈ central difference, samples
   // A joint whose rigid-body torque is too small to pin K_τ down (the last wrist joint turns the hand
   // about its own axis: no gravity torque, almost no inertia) keeps this K_τ and gets only its friction
   // fitted, in the torque units that K_τ gives. "Too small": K_τ's standard error above max_k_tau_se.
   Vector6 k_tau_nominal = (Vector6() << 13.2, 13.2, 13.2, 9.3, 9.3, 9.3).finished();  // N·m/A
-  double max_k_tau_se = 0.005;  // relative
+  double max_k_tau_se = 0.005;                                                        // relative
 };
 
 struct JointFit {
@@ -63,15 +63,16 @@ struct JointFit {
 // least-squares problem in (offset, m, m·c). The hand's inertial loads are left out (the motion is slow;
 // they average out). The sensor sees what is beyond its measuring face: the hand, fingers included.
 struct HandPayload {
-  Vector6 offset_S = Vector6::Zero();           // N, N·m
+  Vector6 offset_S = Vector6::Zero();  // N, N·m
   double mass_kg = 0.0;
   Eigen::Vector3d cog_S = Eigen::Vector3d::Zero();  // m, in S
-  double residual_rms_N = 0.0;                  // of the force rows
+  double residual_rms_N = 0.0;                      // of the force rows
 };
 HandPayload fit_hand_payload(const model::RobotModel& model, const std::vector<CalibrationSample>& samples);
 
-// `model` is the estimators' model (hand included); offset_S the sensor's own offset (fit_hand_payload). Throws CalibrationError (too few samples, a joint not excited).
-JointFit fit_joint_model(const model::RobotModel& model, const Vector6& offset_S, const std::vector<CalibrationSample>& samples,
-                         const JointFitSettings& settings);
+// `model` is the estimators' model (hand included); offset_S the sensor's own offset (fit_hand_payload). Throws
+// CalibrationError (too few samples, a joint not excited).
+JointFit fit_joint_model(const model::RobotModel& model, const Vector6& offset_S,
+                         const std::vector<CalibrationSample>& samples, const JointFitSettings& settings);
 
 }  // namespace haptel::calib

@@ -102,14 +102,16 @@ PluginBlock plugin_block(const std::string& file, const std::string& section, co
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
     if (key == "plugin") {
-      if (!kv.second.IsScalar() || kv.second.Scalar().empty()) fail(file, kv.second, section + ".plugin", "expected a plug-in name");
+      if (!kv.second.IsScalar() || kv.second.Scalar().empty())
+        fail(file, kv.second, section + ".plugin", "expected a plug-in name");
       block.plugin = kv.second.Scalar();
       have_plugin = true;
     } else {
       block.params.push_back(raw_of(key, kv.second));
     }
   }
-  if (!have_plugin) fail(file, node, section, "missing required key 'plugin' (the plug-in's name, see `haptel plugins`)");
+  if (!have_plugin)
+    fail(file, node, section, "missing required key 'plugin' (the plug-in's name, see `haptel plugins`)");
   return block;
 }
 
@@ -199,12 +201,18 @@ std::vector<std::string> allowed_values(const SchemaEntry& entry) {
 
 const char* type_name(int32_t type) {
   switch (type) {
-    case HAPTEL_PARAM_BOOL: return "a boolean (true/false)";
-    case HAPTEL_PARAM_INT: return "an integer";
-    case HAPTEL_PARAM_NUMBER: return "a number";
-    case HAPTEL_PARAM_STRING: return "a string";
-    case HAPTEL_PARAM_NUMBER_LIST: return "a list of numbers";
-    default: return "an unknown type";
+    case HAPTEL_PARAM_BOOL:
+      return "a boolean (true/false)";
+    case HAPTEL_PARAM_INT:
+      return "an integer";
+    case HAPTEL_PARAM_NUMBER:
+      return "a number";
+    case HAPTEL_PARAM_STRING:
+      return "a string";
+    case HAPTEL_PARAM_NUMBER_LIST:
+      return "a list of numbers";
+    default:
+      return "an unknown type";
   }
 }
 
@@ -248,7 +256,8 @@ std::string canonical_value(const std::string& text, bool is_list, int32_t type)
       if (n == 0) throw std::invalid_argument(std::string("expected ") + type_name(type) + ", got an empty value");
       return out;
     }
-    default: throw std::invalid_argument("schema has an unknown type");
+    default:
+      throw std::invalid_argument("schema has an unknown type");
   }
 }
 
@@ -266,8 +275,9 @@ std::string resolve_path(const std::string& value, const std::string& config_fil
   return "";
 }
 
-std::vector<std::pair<std::string, std::string>> validate_plugin_params(
-    const std::string& file, const PluginBlock& block, std::span<const haptel_param_spec> schema) {
+std::vector<std::pair<std::string, std::string>> validate_plugin_params(const std::string& file,
+                                                                        const PluginBlock& block,
+                                                                        std::span<const haptel_param_spec> schema) {
   std::vector<std::pair<std::string, std::string>> out;
   auto at = [&](int line) { return file + ":" + std::to_string(line) + ": " + block.section + "."; };
   for (const auto& raw : block.params) {
@@ -356,7 +366,8 @@ TrialConfig load_trial_config(const std::string& path, const std::vector<std::st
     collect_schema_values(path, single, "", schema, cfg.values);
   }
   if (!have_backend) throw ConfigError(path + ": backend: missing required section (e.g. backend: {plugin: bullet})");
-  if (!have_input) throw ConfigError(path + ": input: missing required section (e.g. input: {plugin: recorded_poses, file: ...})");
+  if (!have_input)
+    throw ConfigError(path + ": input: missing required section (e.g. input: {plugin: recorded_poses, file: ...})");
   for (const auto& e : schema)
     if (e.default_value == nullptr && !cfg.values.has(e.key))
       throw ConfigError(path + ": " + e.key + ": missing required key (" + (e.doc ? e.doc : "") + ")");

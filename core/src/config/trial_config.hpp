@@ -17,7 +17,7 @@ struct RawParam {
   std::string text;  // scalar text, or list items joined by ','
   bool is_list = false;
   bool is_map = false;
-  int line = 0;      // 1-based line in the config file
+  int line = 0;  // 1-based line in the config file
 };
 
 struct PluginBlock {
@@ -28,14 +28,14 @@ struct PluginBlock {
 };
 
 struct TrialConfig {
-  std::string file;        // the config file as given
-  std::string asset_dir;   // where relative paths fall back to
+  std::string file;       // the config file as given
+  std::string asset_dir;  // where relative paths fall back to
   PluginBlock backend;
   PluginBlock input;
   std::vector<PluginBlock> haptics;
-  Values values;           // core + pipeline schema values, defaults filled in
-  std::string urdf_path;   // resolved, absolute
-  std::string scene_path;  // resolved, absolute ("" if none)
+  Values values;               // core + pipeline schema values, defaults filled in
+  std::string urdf_path;       // resolved, absolute
+  std::string scene_path;      // resolved, absolute ("" if none)
   std::string effective_yaml;  // the file after --set overrides, for summary.json
 };
 
@@ -51,8 +51,9 @@ TrialConfig load_trial_config(const std::string& path, const std::vector<std::st
 
 // Checks a plug-in block against the plug-in's declared schema and returns (key, canonical text) for
 // every declared parameter, defaults filled in. Throws ConfigError naming file, line, key.
-std::vector<std::pair<std::string, std::string>> validate_plugin_params(
-    const std::string& file, const PluginBlock& block, std::span<const haptel_param_spec> schema);
+std::vector<std::pair<std::string, std::string>> validate_plugin_params(const std::string& file,
+                                                                        const PluginBlock& block,
+                                                                        std::span<const haptel_param_spec> schema);
 
 // Canonical text of a value for a type; throws std::invalid_argument with "expected ..." on mismatch.
 std::string canonical_value(const std::string& text, bool is_list, int32_t type);

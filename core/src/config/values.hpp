@@ -18,7 +18,7 @@ namespace haptel::config {
 // enum-like strings the values it accepts.
 struct SchemaEntry {
   const char* key;
-  int32_t type;               // haptel_param_type
+  int32_t type;  // haptel_param_type
   const char* unit;
   const char* default_value;  // nullptr: required
   const char* doc;

@@ -11,7 +11,8 @@
 extern "C" {
 
 #define HAPTEL_STRINGIFY(x) #x
-#define HAPTEL_VERSION_TEXT(major, minor) "haptel 0.1.0 (plug-in ABI " HAPTEL_STRINGIFY(major) "." HAPTEL_STRINGIFY(minor) ")"
+#define HAPTEL_VERSION_TEXT(major, minor) \
+  "haptel 0.1.0 (plug-in ABI " HAPTEL_STRINGIFY(major) "." HAPTEL_STRINGIFY(minor) ")"
 // From the ABI header, so the text cannot fall behind the ABI again.
 HAPTEL_RUNTIME_EXPORT const char* haptel_runtime_version(void) {
   return HAPTEL_VERSION_TEXT(HAPTEL_ABI_MAJOR, HAPTEL_ABI_MINOR);

@@ -137,7 +137,8 @@ DiscriminationResult run_discrimination(HapticOutput& rig, std::istream& in, std
   const auto stimuli = draw_stimuli(sites, o.trials, o.seed);
 
   out << "Answer with the armband letter and the motor number, e.g. ";
-  for (std::size_t i = 0; i < sites.size(); ++i) out << (i ? ", " : "") << letters[i] << "3 = " << sites[i].name << " motor 3";
+  for (std::size_t i = 0; i < sites.size(); ++i)
+    out << (i ? ", " : "") << letters[i] << "3 = " << sites[i].name << " motor 3";
   out << "; r replays, q ends.\n" << std::flush;
 
   std::vector<TrialRecord> done;
@@ -187,7 +188,8 @@ void write_trials_csv(const std::string& path, const DiscriminationResult& r) {
     char resp[32];
     std::snprintf(resp, sizeof resp, "%.3f", t.response_s);
     f << t.trial << ',' << r.site_names.at(t.presented.site) << ',' << t.presented.motor + 1 << ','
-      << r.site_names.at(t.answered.site) << ',' << t.answered.motor + 1 << ',' << (t.correct() ? 1 : 0) << ',' << resp << '\n';
+      << r.site_names.at(t.answered.site) << ',' << t.answered.motor + 1 << ',' << (t.correct() ? 1 : 0) << ',' << resp
+      << '\n';
   }
   if (!f) throw std::runtime_error(path + ": write failed");
 }

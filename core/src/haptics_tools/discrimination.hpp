@@ -49,7 +49,7 @@ struct TrialRecord {
 
 struct DiscriminationResult {
   std::vector<std::string> site_names;
-  std::vector<std::string> labels;     // "forearm:1", ... one per (site, motor), site-major
+  std::vector<std::string> labels;          // "forearm:1", ... one per (site, motor), site-major
   std::vector<std::vector<int>> confusion;  // [presented][answered], counts
   std::vector<TrialRecord> trials;
   double percent_correct() const;          // both armband and motor right

@@ -34,10 +34,11 @@ struct PluginRig::Impl {
 
 std::unique_ptr<PluginRig> PluginRig::open(const RigOptions& options, std::ostream& log) {
   auto impl = std::make_unique<Impl>();
-  impl->cfg = config::load_trial_config(options.config_path, options.overrides, loop::asset_dir(),
-                                        stages::stage_schema());
+  impl->cfg =
+      config::load_trial_config(options.config_path, options.overrides, loop::asset_dir(), stages::stage_schema());
   if (impl->cfg.haptics.empty())
-    throw config::ConfigError(impl->cfg.file + ": haptics: no haptic device configured (expected e.g. "
+    throw config::ConfigError(impl->cfg.file +
+                              ": haptics: no haptic device configured (expected e.g. "
                               "haptics: [{plugin: armband_serial, forearm_port: /dev/rfcomm0, ...}])");
   if (!options.out_dir.empty()) {
     std::filesystem::create_directories(options.out_dir);
@@ -55,7 +56,8 @@ std::unique_ptr<PluginRig> PluginRig::open(const RigOptions& options, std::ostre
 
   for (const auto& block : impl->cfg.haptics) {
     auto resolved = plugin::resolve_plugin(impl->registry, impl->cfg.file, block, HAPTEL_KIND_HAPTIC);
-    impl->devices.push_back(std::make_unique<plugin::HapticInstance>(*resolved.info, impl->host->host(), resolved.params));
+    impl->devices.push_back(
+        std::make_unique<plugin::HapticInstance>(*resolved.info, impl->host->host(), resolved.params));
   }
   for (auto& d : impl->devices) {
     d->start();

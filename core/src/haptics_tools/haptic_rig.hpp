@@ -7,10 +7,10 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
-#include <stdexcept>
 #include <memory>
 #include <ostream>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,7 +32,7 @@ class HapticOutput {
   virtual const std::vector<SiteRef>& sites() const = 0;
   // Sends one frame to a site now. Throws std::runtime_error with the plug-in's message on failure.
   virtual void write(std::size_t site, const Motors& intensity) = 0;
-  virtual int64_t now_ns() const = 0;            // monotonic
+  virtual int64_t now_ns() const = 0;  // monotonic
   virtual void sleep_until_ns(int64_t t_ns) = 0;
 };
 

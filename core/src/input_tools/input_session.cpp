@@ -149,9 +149,12 @@ long record_leap(const RecordOptions& options, std::ostream& status, std::ostrea
   if (options.out.empty()) throw std::invalid_argument("--out: expected a file to write");
   if (options.seconds < 0) throw std::invalid_argument("--seconds: expected a duration >= 0");
   if (options.port < 1 || options.port > 65535) throw std::invalid_argument("--port: expected 1..65535");
-  auto session = InputSession::from_params(
-      "leap", {{"host", options.host}, {"port", std::to_string(options.port)}, {"record_to", options.out}, {"hand", options.hand}},
-      log);
+  auto session = InputSession::from_params("leap",
+                                           {{"host", options.host},
+                                            {"port", std::to_string(options.port)},
+                                            {"record_to", options.out},
+                                            {"hand", options.hand}},
+                                           log);
   session->start();
   const int64_t t0 = steady_ns();
   int64_t next_status_ns = 0;

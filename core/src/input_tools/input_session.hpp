@@ -48,10 +48,10 @@ class InputSession {
 enum class Pacing { Fast, Realtime };
 
 struct ShowOptions {
-  int n = 20;                     // samples to print; 0 = until stop
-  double rate_hz = 10.0;          // samples per second of runtime time
-  std::optional<Pacing> pacing;   // default: the config's run.mode
-  bool json = false;              // one JSON object per line
+  int n = 20;                    // samples to print; 0 = until stop
+  double rate_hz = 10.0;         // samples per second of runtime time
+  std::optional<Pacing> pacing;  // default: the config's run.mode
+  bool json = false;             // one JSON object per line
 };
 
 // Prints samples at t_k = k / rate_hz on the session's clock: simulated (Fast: no waiting, what a
@@ -60,10 +60,10 @@ struct ShowOptions {
 int show(InputSession& session, const ShowOptions& options, std::ostream& out, const std::atomic<bool>& stop);
 
 struct RecordOptions {
-  std::string out;                 // JSON-lines file to write (one Leap frame per line)
+  std::string out;  // JSON-lines file to write (one Leap frame per line)
   std::string host = "127.0.0.1";
   int port = 6437;
-  double seconds = 0.0;            // 0 = until stop
+  double seconds = 0.0;  // 0 = until stop
   std::string hand = "right";
 };
 

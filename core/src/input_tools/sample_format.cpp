@@ -25,10 +25,11 @@ Parts parts(const haptel_hand_sample& s) {
 std::string format_sample_text(const haptel_hand_sample& s) {
   const Parts p = parts(s);
   char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "t=%.6f s  p_L=[%+.4f %+.4f %+.4f] m  q_L_H=[%+.4f %+.4f %+.4f %+.4f]  g_h=%.3f rad  tracking=%d  clutch=%d",
-                p.t_s, p.p_L_m.x(), p.p_L_m.y(), p.p_L_m.z(), p.q_L_H.x(), p.q_L_H.y(), p.q_L_H.z(), p.q_L_H.w(), s.g_h,
-                s.tracking_valid, s.clutch);
+  std::snprintf(
+      buf, sizeof buf,
+      "t=%.6f s  p_L=[%+.4f %+.4f %+.4f] m  q_L_H=[%+.4f %+.4f %+.4f %+.4f]  g_h=%.3f rad  tracking=%d  clutch=%d",
+      p.t_s, p.p_L_m.x(), p.p_L_m.y(), p.p_L_m.z(), p.q_L_H.x(), p.q_L_H.y(), p.q_L_H.z(), p.q_L_H.w(), s.g_h,
+      s.tracking_valid, s.clutch);
   return buf;
 }
 

@@ -9,10 +9,18 @@ std::vector<std::string> column_names() {
   for (const auto& g : kColumnGroups) {
     for (int i = 0; i < g.width; ++i) {
       switch (g.naming) {
-        case Naming::Scalar: names.emplace_back(g.prefix); break;
-        case Naming::Numbered: names.push_back(std::string(g.prefix) + std::to_string(i + 1)); break;
-        case Naming::Wrench: names.push_back(std::string(g.prefix) + wrench[i]); break;
-        case Naming::Pose: names.push_back(std::string(g.prefix) + pose[i]); break;
+        case Naming::Scalar:
+          names.emplace_back(g.prefix);
+          break;
+        case Naming::Numbered:
+          names.push_back(std::string(g.prefix) + std::to_string(i + 1));
+          break;
+        case Naming::Wrench:
+          names.push_back(std::string(g.prefix) + wrench[i]);
+          break;
+        case Naming::Pose:
+          names.push_back(std::string(g.prefix) + pose[i]);
+          break;
       }
     }
   }

@@ -52,13 +52,17 @@ enum : int {
   ua_on = fa_on + 1,    // 1 while the upper-arm (arm) channel is active
   iso = ua_on + 1,      // estimated contact link lower bound (1..6, 0 none)
   // -- ground truth (core/src/truth, FCL + the simulation's true contacts) --
-  gt_arm = iso + 1,     // 1 while an arm link (upper-arm channel) is in contact
-  gt_hand = gt_arm + 1, // 1 while the hand (distal to the wrist sensor; forearm channel) is in contact
+  gt_arm = iso + 1,       // 1 while an arm link (upper-arm channel) is in contact
+  gt_hand = gt_arm + 1,   // 1 while the hand (distal to the wrist sensor; forearm channel) is in contact
   gt_link = gt_hand + 1,  // most distal link in contact (index in the model's link list), 0 none
-  gt_px = gt_link + 1, gt_py = gt_px + 1, gt_pz = gt_py + 1,  // main contact point, B, m
-  gt_nx = gt_pz + 1, gt_ny = gt_nx + 1, gt_nz = gt_ny + 1,    // its normal (object -> robot), B
-  gt_f = gt_nz + 1,     // N, |resultant| of the simulation's true contact forces (empty on a real robot)
-  gt_dist = gt_f + 1,   // m, min signed robot-scene distance (saturated at truth.distance_cutoff)
+  gt_px = gt_link + 1,
+  gt_py = gt_px + 1,
+  gt_pz = gt_py + 1,  // main contact point, B, m
+  gt_nx = gt_pz + 1,
+  gt_ny = gt_nx + 1,
+  gt_nz = gt_ny + 1,   // its normal (object -> robot), B
+  gt_f = gt_nz + 1,    // N, |resultant| of the simulation's true contact forces (empty on a real robot)
+  gt_dist = gt_f + 1,  // m, min signed robot-scene distance (saturated at truth.distance_cutoff)
   count = gt_dist + 1
 };
 }  // namespace col
@@ -89,16 +93,20 @@ inline constexpr ColumnGroup kColumnGroups[] = {
     {"ua_on", 1, Naming::Scalar, "0/1, upper-arm (arm) channel above threshold"},
     {"iso", 1, Naming::Scalar, "estimated most distal contact joint (1-6), 0 none"},
     {"gt_arm", 1, Naming::Scalar, "0/1, ground truth: an arm link is in contact (upper-arm channel)"},
-    {"gt_hand", 1, Naming::Scalar, "0/1, ground truth: the hand (what loads the wrist sensor) is in contact (forearm channel)"},
-    {"gt_link", 1, Naming::Scalar, "ground truth: most distal link in contact (model link index: 1 shoulder .. 9 hand), 0 none"},
+    {"gt_hand", 1, Naming::Scalar,
+     "0/1, ground truth: the hand (what loads the wrist sensor) is in contact (forearm channel)"},
+    {"gt_link", 1, Naming::Scalar,
+     "ground truth: most distal link in contact (model link index: 1 shoulder .. 9 hand), 0 none"},
     {"gt_px", 1, Naming::Scalar, "m, ground truth: main contact point x in B"},
     {"gt_py", 1, Naming::Scalar, "m, ground truth: main contact point y in B"},
     {"gt_pz", 1, Naming::Scalar, "m, ground truth: main contact point z in B"},
     {"gt_nx", 1, Naming::Scalar, "ground truth: contact normal x in B (from the object into the robot)"},
     {"gt_ny", 1, Naming::Scalar, "ground truth: contact normal y in B"},
     {"gt_nz", 1, Naming::Scalar, "ground truth: contact normal z in B"},
-    {"gt_f", 1, Naming::Scalar, "N, ground truth: |resultant| of the simulation's true contact forces (empty: real robot)"},
-    {"gt_dist", 1, Naming::Scalar, "m, ground truth: min signed robot-scene distance (< 0 penetration; saturates at truth.distance_cutoff)"},
+    {"gt_f", 1, Naming::Scalar,
+     "N, ground truth: |resultant| of the simulation's true contact forces (empty: real robot)"},
+    {"gt_dist", 1, Naming::Scalar,
+     "m, ground truth: min signed robot-scene distance (< 0 penetration; saturates at truth.distance_cutoff)"},
 };
 
 // All column names in CSV order.

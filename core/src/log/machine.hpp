@@ -7,9 +7,9 @@
 namespace haptel::log {
 
 struct Machine {
-  std::string cpu;            // /proc/cpuinfo "model name" ("unknown" when unreadable); printable, no quotes
-  unsigned logical_cores = 0; // std::thread::hardware_concurrency()
-  std::string os;             // uname: system and release
+  std::string cpu;             // /proc/cpuinfo "model name" ("unknown" when unreadable); printable, no quotes
+  unsigned logical_cores = 0;  // std::thread::hardware_concurrency()
+  std::string os;              // uname: system and release
 };
 
 // Read once per process.

@@ -8,7 +8,9 @@
 namespace haptel::log {
 
 namespace {
-nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
 }  // namespace
 
 void write_summary(const std::string& path, const TrialSummary& s) {
@@ -21,8 +23,13 @@ void write_summary(const std::string& path, const TrialSummary& s) {
   for (const auto& p : s.plugins) {
     nlohmann::json params = nlohmann::json::object();
     for (const auto& [k, v] : p.params) params[k] = v;
-    plugins.push_back({{"role", p.role}, {"name", p.name}, {"version", p.version}, {"sdk_version", p.sdk_version},
-                       {"build_info", p.build_info}, {"path", p.path}, {"params", params}});
+    plugins.push_back({{"role", p.role},
+                       {"name", p.name},
+                       {"version", p.version},
+                       {"sdk_version", p.sdk_version},
+                       {"build_info", p.build_info},
+                       {"path", p.path},
+                       {"params", params}});
   }
   j["plugins"] = plugins;
   j["mode"] = s.mode;

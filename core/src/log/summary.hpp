@@ -23,7 +23,7 @@ struct SafetyEvent {
 
 struct TrialSummary {
   std::string config_file;
-  std::string config_yaml;  // effective config after --set
+  std::string config_yaml;                                         // effective config after --set
   std::vector<std::pair<std::string, std::string>> config_values;  // every core/pipeline key, resolved
   std::vector<PluginUse> plugins;
   std::string mode;  // fast | realtime

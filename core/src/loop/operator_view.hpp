@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include "haptel/backend_abi.h"
 #include "haptel/input_abi.h"
-#include <Eigen/Geometry>
 
 namespace haptel::loop {
 

@@ -19,12 +19,18 @@ enum class Outcome {
 
 inline const char* outcome_name(Outcome o) {
   switch (o) {
-    case Outcome::Completed: return "completed";
-    case Outcome::Timeout: return "timeout";
-    case Outcome::Success: return "success";
-    case Outcome::ProtectiveStop: return "protective_stop";
-    case Outcome::Fault: return "fault";
-    case Outcome::Interrupted: return "interrupted";
+    case Outcome::Completed:
+      return "completed";
+    case Outcome::Timeout:
+      return "timeout";
+    case Outcome::Success:
+      return "success";
+    case Outcome::ProtectiveStop:
+      return "protective_stop";
+    case Outcome::Fault:
+      return "fault";
+    case Outcome::Interrupted:
+      return "interrupted";
   }
   return "fault";
 }

@@ -52,7 +52,8 @@ std::string asset_dir() {
   std::error_code ec;
   for (const auto& prefix : plugin::runtime_prefixes()) {
     if (fs::is_directory(prefix / "assets", ec)) return fs::canonical(prefix / "assets", ec).string();
-    if (fs::is_directory(prefix / "share" / "haptel" / "assets", ec)) return (prefix / "share" / "haptel" / "assets").string();
+    if (fs::is_directory(prefix / "share" / "haptel" / "assets", ec))
+      return (prefix / "share" / "haptel" / "assets").string();
   }
   return "assets";
 }
@@ -174,11 +175,12 @@ std::optional<Ending> Loop::cycle() {
   const auto compute_start = Clock::now();
   if (!finish_cycle()) return stop_robot(Outcome::Fault, truth_error_, kExitFault);
   if (read != HAPTEL_OK)
-    return stop_robot(Outcome::Fault, std::string("backend read_state [") + plugin::status_name(read) + "]: " +
-                                          t_.backend->last_error(), kExitFault);
+    return stop_robot(
+        Outcome::Fault,
+        std::string("backend read_state [") + plugin::status_name(read) + "]: " + t_.backend->last_error(), kExitFault);
   if (cycle_ == 0) t0_ns_ = state_.t_ns;
-  const int64_t t_ns = t_.info.clock == HAPTEL_CLOCK_STEPPED ? static_cast<int64_t>(cycle_) * t_.info.period_ns
-                                                             : state_.t_ns - t0_ns_;
+  const int64_t t_ns =
+      t_.info.clock == HAPTEL_CLOCK_STEPPED ? static_cast<int64_t>(cycle_) * t_.info.period_ns : state_.t_ns - t0_ns_;
   const double t_s = static_cast<double>(t_ns) * 1e-9;
   t_.host->set_now(t_ns);
   if (auto ending = check_state(t_s)) return ending;
@@ -204,8 +206,10 @@ std::optional<Ending> Loop::cycle() {
   stats_.add(std::chrono::duration<double, std::micro>(Clock::now() - compute_start).count());
 
   if (written != HAPTEL_OK)
-    return stop_robot(Outcome::Fault, std::string("backend write_command [") + plugin::status_name(written) + "]: " +
-                                          t_.backend->last_error(), kExitFault);
+    return stop_robot(
+        Outcome::Fault,
+        std::string("backend write_command [") + plugin::status_name(written) + "]: " + t_.backend->last_error(),
+        kExitFault);
   if (result_.stop) {
     Ending e = stop_robot(Outcome::ProtectiveStop, result_.safety_detail, kExitOk);
     e.safety_event = log::SafetyEvent{t_s, result_.safety_code, e.detail};
@@ -240,9 +244,10 @@ std::optional<Ending> Loop::check_state(double t_s) {
   }
   if (state_.safety_mode == HAPTEL_SAFETY_NORMAL) return std::nullopt;
   const bool protective = state_.safety_mode == HAPTEL_SAFETY_PROTECTIVE_STOP;
-  Ending e = stop_robot(protective ? Outcome::ProtectiveStop : Outcome::Fault,
-                        std::string("robot reports ") + (state_.safety_detail[0] ? state_.safety_detail : "a safety stop"),
-                        protective ? kExitOk : kExitFault);
+  Ending e =
+      stop_robot(protective ? Outcome::ProtectiveStop : Outcome::Fault,
+                 std::string("robot reports ") + (state_.safety_detail[0] ? state_.safety_detail : "a safety stop"),
+                 protective ? kExitOk : kExitFault);
   e.safety_event = log::SafetyEvent{t_s, stages::kSafetyBackendStop, e.detail};
   return e;
 }

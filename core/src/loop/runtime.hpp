@@ -39,14 +39,14 @@ struct CycleView {
 };
 
 struct RunOptions {
-  std::string config_path;                 // a trial config (YAML)
-  std::string out_dir;                     // "" = write no files
-  std::optional<double> duration_s;        // overrides run.duration_s
-  std::optional<std::string> mode;         // "fast" | "realtime", overrides run.mode
-  std::vector<std::string> overrides;      // --set key.path=value
-  std::optional<uint64_t> max_cycles;      // stop after this many cycles (tests)
+  std::string config_path;                         // a trial config (YAML)
+  std::string out_dir;                             // "" = write no files
+  std::optional<double> duration_s;                // overrides run.duration_s
+  std::optional<std::string> mode;                 // "fast" | "realtime", overrides run.mode
+  std::vector<std::string> overrides;              // --set key.path=value
+  std::optional<uint64_t> max_cycles;              // stop after this many cycles (tests)
   std::function<void(const CycleView&)> on_cycle;  // observer, called after each cycle (tests)
-  std::ostream* progress = nullptr;        // human-readable progress and warnings; nullptr = quiet
+  std::ostream* progress = nullptr;                // human-readable progress and warnings; nullptr = quiet
 };
 
 // Exit codes of a run (also the CLI's).

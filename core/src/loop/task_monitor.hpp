@@ -11,8 +11,7 @@ namespace haptel::loop {
 
 class TaskMonitor {
  public:
-  TaskMonitor(double success_height_m, double success_hold_s)
-      : height_m_(success_height_m), hold_s_(success_hold_s) {}
+  TaskMonitor(double success_height_m, double success_hold_s) : height_m_(success_height_m), hold_s_(success_hold_s) {}
 
   // One report of the backend's task at runtime time t_s. True at the cycle the task is completed.
   bool update(double t_s, const haptel_task_state& task);

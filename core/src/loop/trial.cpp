@@ -25,7 +25,8 @@ void load_config(const RunOptions& options, Trial& trial) {
   trial.cfg = config::load_trial_config(path, options.overrides, asset_dir(), schema);
   const config::Values& values = trial.cfg.values;
   const std::string mode = options.mode.value_or(values.string("run.mode"));
-  if (mode != "fast" && mode != "realtime") throw config::ConfigError("mode: expected fast or realtime, got '" + mode + "'");
+  if (mode != "fast" && mode != "realtime")
+    throw config::ConfigError("mode: expected fast or realtime, got '" + mode + "'");
   trial.realtime = mode == "realtime";
   trial.duration_s = options.duration_s.value_or(values.number("run.duration_s"));
   if (!(trial.duration_s > 0 && trial.duration_s <= kMaxDurationS))  // NaN and inf fail too
@@ -59,8 +60,13 @@ std::unique_ptr<plugin::HostServices> make_host(const RunOptions& options, const
 
 log::PluginUse plugin_use(const char* role, const plugin::ResolvedPlugin& p) {
   const auto* d = p.info->descriptor;
-  return {role, d->name, d->version, d->sdk_version ? d->sdk_version : "", d->build_info ? d->build_info : "",
-          p.info->path, p.params.pairs()};
+  return {role,
+          d->name,
+          d->version,
+          d->sdk_version ? d->sdk_version : "",
+          d->build_info ? d->build_info : "",
+          p.info->path,
+          p.params.pairs()};
 }
 
 // The links a camera on the wrist shows: the wrist sensor and everything beyond it.
@@ -82,7 +88,8 @@ void build_model(Trial& trial) {
   trial.pipeline = stages::make_pipeline(values, *trial.model);
   if (!values.boolean("truth.enabled")) return;
   try {
-    trial.ground_truth = std::make_unique<truth::GroundTruth>(*trial.model, trial.cfg.urdf_path, trial.cfg.scene_path, values);
+    trial.ground_truth =
+        std::make_unique<truth::GroundTruth>(*trial.model, trial.cfg.urdf_path, trial.cfg.scene_path, values);
   } catch (const truth::TruthError& e) {
     throw config::ConfigError(trial.cfg.file + ": ground truth: " + e.what());
   }
@@ -171,8 +178,8 @@ void make_key_clutch(const RunOptions& options, Trial& trial) {
   if (!(source == "key" || (source == "auto" && trial.realtime && isatty(STDIN_FILENO)))) return;
   const std::string key = values.string("clutch.key");
   const bool toggle = values.string("clutch.key_mode") == "toggle";
-  trial.key_clutch = std::make_unique<TerminalClutch>(key[0], toggle ? TerminalClutch::Mode::Toggle : TerminalClutch::Mode::Hold,
-                                                      values.number("clutch.release_s"));
+  trial.key_clutch = std::make_unique<TerminalClutch>(
+      key[0], toggle ? TerminalClutch::Mode::Toggle : TerminalClutch::Mode::Hold, values.number("clutch.release_s"));
   if (!options.progress) return;
   if (trial.key_clutch->active())
     *options.progress << "clutch: " << (toggle ? "press" : "hold") << " '" << (key == " " ? std::string("space") : key)

@@ -14,8 +14,7 @@ namespace {
 constexpr std::chrono::microseconds kPollBeforeSleeping{500};
 }  // namespace
 
-TruthWorker::TruthWorker(truth::GroundTruth& truth, std::size_t max_contacts)
-    : truth_(truth), contacts_(max_contacts) {
+TruthWorker::TruthWorker(truth::GroundTruth& truth, std::size_t max_contacts) : truth_(truth), contacts_(max_contacts) {
   thread_ = std::thread([this] { run(); });
 }
 

@@ -25,8 +25,8 @@ void print_text(const RobotModel& model, const InspectOptions& options, const Ve
   const auto precision = out.precision();
   out << "URDF: " << options.urdf << "\n";
   const auto& links = model.links();
-  out << "Chain " << links.front().link << " -> " << links.back().link << " (" << links.size() << " links, "
-      << kJoints << " moving joints):\n";
+  out << "Chain " << links.front().link << " -> " << links.back().link << " (" << links.size() << " links, " << kJoints
+      << " moving joints):\n";
   for (std::size_t i = 0; i < links.size(); ++i) {
     const LinkInfo& l = links[i];
     out << "  " << std::setw(2) << i << "  " << std::left << std::setw(18) << l.link;
@@ -39,8 +39,8 @@ void print_text(const RobotModel& model, const InspectOptions& options, const Ve
     out << std::right << "\n";
   }
   out << "Joint limits:\n";
-  out << "  " << std::left << std::setw(24) << "joint" << std::right << std::setw(13) << "lower [rad]"
-      << std::setw(13) << "upper [rad]" << std::setw(18) << "velocity [rad/s]" << std::setw(14) << "effort [N.m]"
+  out << "  " << std::left << std::setw(24) << "joint" << std::right << std::setw(13) << "lower [rad]" << std::setw(13)
+      << "upper [rad]" << std::setw(18) << "velocity [rad/s]" << std::setw(14) << "effort [N.m]"
       << "\n";
   out << std::fixed << std::setprecision(4);
   for (const JointLimits& lim : model.joint_limits()) {

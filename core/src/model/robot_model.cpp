@@ -62,8 +62,7 @@ class XmlLines {
   bool syntax_error() const { return doc_.Error(); }
   std::string syntax_message() const {
     std::ostringstream s;
-    s << "line " << doc_.ErrorRow() << ", column " << doc_.ErrorCol() << ": XML syntax error: "
-      << doc_.ErrorDesc();
+    s << "line " << doc_.ErrorRow() << ", column " << doc_.ErrorCol() << ": XML syntax error: " << doc_.ErrorDesc();
     return s.str();
   }
   // Line of <tag name="name"> directly under <robot>, or 0 if not found.
@@ -127,8 +126,7 @@ LinkInertial inertial_of(const urdf::Link& link) {
   const urdf::Inertial& in = *link.inertial;
   out.mass = in.mass;
   out.cog = Eigen::Vector3d(in.origin.position.x, in.origin.position.y, in.origin.position.z);
-  const Eigen::Quaterniond rot(in.origin.rotation.w, in.origin.rotation.x, in.origin.rotation.y,
-                               in.origin.rotation.z);
+  const Eigen::Quaterniond rot(in.origin.rotation.w, in.origin.rotation.x, in.origin.rotation.y, in.origin.rotation.z);
   Eigen::Matrix3d I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   const Eigen::Matrix3d R = rot.normalized().toRotationMatrix();
@@ -145,13 +143,20 @@ KDL::RigidBodyInertia to_kdl(const LinkInertial& in) {
 
 const char* joint_type_name(int type) {
   switch (type) {
-    case urdf::Joint::REVOLUTE: return "revolute";
-    case urdf::Joint::CONTINUOUS: return "continuous";
-    case urdf::Joint::PRISMATIC: return "prismatic";
-    case urdf::Joint::FIXED: return "fixed";
-    case urdf::Joint::FLOATING: return "floating";
-    case urdf::Joint::PLANAR: return "planar";
-    default: return "unknown";
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    default:
+      return "unknown";
   }
 }
 
@@ -206,9 +211,12 @@ struct RobotModel::Impl {
   }
   int segments_for(Frame frame) const {
     switch (frame) {
-      case Frame::Flange: return seg_flange;
-      case Frame::Sensor: return seg_sensor;
-      case Frame::Tip: break;
+      case Frame::Flange:
+        return seg_flange;
+      case Frame::Sensor:
+        return seg_sensor;
+      case Frame::Tip:
+        break;
     }
     return seg_tip;
   }
@@ -243,8 +251,7 @@ RobotModel::RobotModel(const ModelSpec& spec) : impl_(std::make_unique<Impl>()) 
   urdf_model->getLinks(all_links);
   for (urdf::LinkConstSharedPtr l = tip_link; l->name != base; l = l->getParent()) {
     if (!l->getParent()) {
-      fail(path, "link '" + tip + "' is not below base link '" + base + "': the root of its tree is '" +
-                     l->name + "'");
+      fail(path, "link '" + tip + "' is not below base link '" + base + "': the root of its tree is '" + l->name + "'");
     }
     // A path longer than the model has links has come round to a link it passed: a kinematic loop.
     if (path_links.size() > all_links.size()) {
@@ -266,8 +273,8 @@ RobotModel::RobotModel(const ModelSpec& spec) : impl_(std::make_unique<Impl>()) 
   for (const urdf::LinkConstSharedPtr& link : path_links) {
     const urdf::JointConstSharedPtr& joint = link->parent_joint;
     const int line = lines.line_of("joint", joint->name);
-    const std::string where = (line > 0 ? "line " + std::to_string(line) + " " : std::string()) + "joint '" +
-                              joint->name + "': ";
+    const std::string where =
+        (line > 0 ? "line " + std::to_string(line) + " " : std::string()) + "joint '" + joint->name + "': ";
     const KDL::Frame F_parent_joint = to_kdl(joint->parent_to_joint_origin_transform);
     KDL::Joint kdl_joint(joint->name, KDL::Joint::Fixed);
     int joint_index = -1;
@@ -306,8 +313,8 @@ RobotModel::RobotModel(const ModelSpec& spec) : impl_(std::make_unique<Impl>()) 
     if (!std::isfinite(inertial.mass) || inertial.mass < 0 || !inertial.I_cog.allFinite() ||
         !inertial.cog.allFinite()) {
       const int link_line = lines.line_of("link", link->name);
-      fail(path, (link_line > 0 ? "line " + std::to_string(link_line) + " " : std::string()) + "link '" +
-                     link->name + "': <inertial> needs a finite mass >= 0 and finite inertia and origin");
+      fail(path, (link_line > 0 ? "line " + std::to_string(link_line) + " " : std::string()) + "link '" + link->name +
+                     "': <inertial> needs a finite mass >= 0 and finite inertia and origin");
     }
     if (link->name == tip && spec.hand_mass_kg >= 0.0) {
       // The hand is configuration: its mass and CoG replace the URDF's, and its rotational inertia
@@ -334,8 +341,8 @@ RobotModel::RobotModel(const ModelSpec& spec) : impl_(std::make_unique<Impl>()) 
     for (std::size_t i = 1; i < m.links.size(); ++i) {
       if (m.links[i].link == name) return static_cast<int>(i);
     }
-    fail(path, std::string("link '") + name + "' (ModelSpec::" + field + ") is not on the chain '" + base +
-                   "' -> '" + tip + "'");
+    fail(path, std::string("link '") + name + "' (ModelSpec::" + field + ") is not on the chain '" + base + "' -> '" +
+                   tip + "'");
   };
   m.seg_flange = segments_to(spec.flange_link, "flange_link");
   m.seg_sensor = segments_to(spec.sensor_link, "sensor_link");
@@ -363,7 +370,8 @@ RobotModel::RobotModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 RobotModel RobotModel::with_hand_mass(double mass_kg) const {
   const Impl& m = *impl_;
   if (!(mass_kg >= 0.0) || (mass_kg > 0.0 && !(m.hand_mass > 0.0)))
-    throw ModelError("with_hand_mass: expected a mass >= 0 kg (and a hand with mass to scale), got " + std::to_string(mass_kg));
+    throw ModelError("with_hand_mass: expected a mass >= 0 kg (and a hand with mass to scale), got " +
+                     std::to_string(mass_kg));
   auto copy = std::make_unique<Impl>();
   copy->spec = m.spec;
   copy->spec.hand_mass_kg = mass_kg;

@@ -25,13 +25,24 @@ namespace haptel::plot {
 namespace {
 
 constexpr std::array<std::array<PLINT, 3>, kColourCount> kPalette{{
-    {255, 255, 255}, {0, 0, 0}, {55, 55, 80},        // background, axes and text, subject dots
-    {72, 120, 207}, {166, 196, 236},                 // SW, SN: soft in blue, N lighter
-    {214, 95, 95}, {242, 177, 177},                  // HW, HN: hard in red, N lighter
-    {205, 232, 200}, {60, 140, 60},                  // soft obstacle fill, outline
-    {215, 215, 215}, {70, 70, 70},                   // hard obstacle fill, outline
-    {220, 40, 30}, {30, 80, 220}, {0, 0, 0},         // hand contact, arm contact, hand path
-    {150, 150, 150}, {40, 160, 70}, {240, 150, 30}, {140, 60, 170},  // further series
+    {255, 255, 255},
+    {0, 0, 0},
+    {55, 55, 80},  // background, axes and text, subject dots
+    {72, 120, 207},
+    {166, 196, 236},  // SW, SN: soft in blue, N lighter
+    {214, 95, 95},
+    {242, 177, 177},  // HW, HN: hard in red, N lighter
+    {205, 232, 200},
+    {60, 140, 60},  // soft obstacle fill, outline
+    {215, 215, 215},
+    {70, 70, 70},  // hard obstacle fill, outline
+    {220, 40, 30},
+    {30, 80, 220},
+    {0, 0, 0},  // hand contact, arm contact, hand path
+    {150, 150, 150},
+    {40, 160, 70},
+    {240, 150, 30},
+    {140, 60, 170},  // further series
 }};
 
 // PLplot's default character height suits a page a few hundred pixels wide; these pages are larger.

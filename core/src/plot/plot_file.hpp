@@ -14,8 +14,24 @@ namespace haptel::plot {
 
 // One palette for every figure (cmap0 indices).
 enum Colour : int {
-  kWhite, kBlack, kSlate, kSW, kSN, kHW, kHN, kSoftFill, kSoftLine, kHardFill, kHardLine, kHand, kArm, kPath,
-  kGrey, kGreen, kOrange, kPurple,
+  kWhite,
+  kBlack,
+  kSlate,
+  kSW,
+  kSN,
+  kHW,
+  kHN,
+  kSoftFill,
+  kSoftLine,
+  kHardFill,
+  kHardLine,
+  kHand,
+  kArm,
+  kPath,
+  kGrey,
+  kGreen,
+  kOrange,
+  kPurple,
   kColourCount
 };
 

@@ -20,7 +20,7 @@ struct HostSettings {
   std::string out_dir;                // the run's output folder, "" when it writes none
   std::string config_dir, asset_dir;  // where relative parameter paths resolve, in this order
   uint64_t seed = 0;
-  bool realtime = false;              // paced to the wall clock (a person in the loop)
+  bool realtime = false;  // paced to the wall clock (a person in the loop)
   // now_ns(): steady time since the host was built; else the time last given to set_now().
   bool wall_clock = false;
   // Messages at or above `print_level` are printed "[level] plugin: message" to `print_to` (none when

@@ -6,13 +6,20 @@ namespace haptel::plugin {
 
 const char* status_name(haptel_status s) {
   switch (s) {
-    case HAPTEL_OK: return "OK";
-    case HAPTEL_E_CONFIG: return "E_CONFIG";
-    case HAPTEL_E_IO: return "E_IO";
-    case HAPTEL_E_TIMEOUT: return "E_TIMEOUT";
-    case HAPTEL_E_STATE: return "E_STATE";
-    case HAPTEL_E_FAULT: return "E_FAULT";
-    case HAPTEL_E_INTERNAL: return "E_INTERNAL";
+    case HAPTEL_OK:
+      return "OK";
+    case HAPTEL_E_CONFIG:
+      return "E_CONFIG";
+    case HAPTEL_E_IO:
+      return "E_IO";
+    case HAPTEL_E_TIMEOUT:
+      return "E_TIMEOUT";
+    case HAPTEL_E_STATE:
+      return "E_STATE";
+    case HAPTEL_E_FAULT:
+      return "E_FAULT";
+    case HAPTEL_E_INTERNAL:
+      return "E_INTERNAL";
   }
   return "E_UNKNOWN";
 }
@@ -29,9 +36,10 @@ void* create_instance(const PluginInfo& info, const VT* vt, const haptel_host* h
   void* inst = nullptr;
   const haptel_status s = vt->create(host, params.data(), params.size(), &inst, err, sizeof(err));
   if (s != HAPTEL_OK || inst == nullptr)
-    throw PluginError(s == HAPTEL_OK ? HAPTEL_E_INTERNAL : s,
-                      "plug-in '" + info.name() + "' (" + info.path + ") refused to start [" +
-                          status_name(s == HAPTEL_OK ? HAPTEL_E_INTERNAL : s) + "]: " + (err[0] ? err : "no reason given"));
+    throw PluginError(s == HAPTEL_OK ? HAPTEL_E_INTERNAL : s, "plug-in '" + info.name() + "' (" + info.path +
+                                                                  ") refused to start [" +
+                                                                  status_name(s == HAPTEL_OK ? HAPTEL_E_INTERNAL : s) +
+                                                                  "]: " + (err[0] ? err : "no reason given"));
   return inst;
 }
 
@@ -42,8 +50,8 @@ std::string error_text(const char* (*last_error)(void*), void* inst) {
 
 void check(haptel_status s, const PluginInfo& info, const char* call, const std::string& text) {
   if (s != HAPTEL_OK)
-    throw PluginError(s, "plug-in '" + info.name() + "' " + call + " failed [" + status_name(s) + "]: " +
-                             (text.empty() ? "no reason given" : text));
+    throw PluginError(s, "plug-in '" + info.name() + "' " + call + " failed [" + status_name(s) +
+                             "]: " + (text.empty() ? "no reason given" : text));
 }
 
 }  // namespace
@@ -65,9 +73,11 @@ void BackendInstance::configure(haptel_backend_info& info) {
   const haptel_status s = vt_->configure(inst_, &info);
   check(s, info_, "configure", last_error());
   if (info.n_joints == 0 || info.n_joints > HAPTEL_MAX_JOINTS)
-    throw PluginError(HAPTEL_E_CONFIG, "plug-in '" + info_.name() + "' reports " + std::to_string(info.n_joints) + " joints");
+    throw PluginError(HAPTEL_E_CONFIG,
+                      "plug-in '" + info_.name() + "' reports " + std::to_string(info.n_joints) + " joints");
   if (info.period_ns <= 0)
-    throw PluginError(HAPTEL_E_CONFIG, "plug-in '" + info_.name() + "' reports a control period of " + std::to_string(info.period_ns) + " ns");
+    throw PluginError(HAPTEL_E_CONFIG, "plug-in '" + info_.name() + "' reports a control period of " +
+                                           std::to_string(info.period_ns) + " ns");
 }
 
 // The call runs before last_error() is read: both as arguments of one call would be unordered.
@@ -79,7 +89,8 @@ void BackendInstance::activate() {
 std::string BackendInstance::last_error() const { return error_text(vt_->last_error, inst_); }
 
 bool BackendInstance::has_true_contacts() const {
-  return vt_->struct_size >= offsetof(haptel_backend_vtable, true_contacts) + sizeof(void*) && vt_->true_contacts != nullptr;
+  return vt_->struct_size >= offsetof(haptel_backend_vtable, true_contacts) + sizeof(void*) &&
+         vt_->true_contacts != nullptr;
 }
 
 uint32_t BackendInstance::true_contacts(haptel_true_contact* out, uint32_t max) {
@@ -163,10 +174,12 @@ ResolvedPlugin resolve_plugin(const Registry& registry, const std::string& confi
   try {
     info = &registry.require(block.plugin, kind);
   } catch (const std::runtime_error& e) {
-    throw config::ConfigError(config_file + ":" + std::to_string(block.line) + ": " + block.section + ".plugin: " + e.what());
+    throw config::ConfigError(config_file + ":" + std::to_string(block.line) + ": " + block.section +
+                              ".plugin: " + e.what());
   }
   const auto* d = info->descriptor;
-  auto kv = config::validate_plugin_params(config_file, block, std::span<const haptel_param_spec>(d->params, d->n_params));
+  auto kv =
+      config::validate_plugin_params(config_file, block, std::span<const haptel_param_spec>(d->params, d->n_params));
   return {info, ParamSet(std::move(kv))};
 }
 

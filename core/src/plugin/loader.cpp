@@ -20,13 +20,16 @@ namespace fs = std::filesystem;
 
 const char* kind_name(int32_t kind) {
   switch (kind) {
-    case HAPTEL_KIND_BACKEND: return "backend";
-    case HAPTEL_KIND_INPUT: return "input";
-    case HAPTEL_KIND_HAPTIC: return "haptic";
-    default: return "unknown";
+    case HAPTEL_KIND_BACKEND:
+      return "backend";
+    case HAPTEL_KIND_INPUT:
+      return "input";
+    case HAPTEL_KIND_HAPTIC:
+      return "haptic";
+    default:
+      return "unknown";
   }
 }
-
 
 std::vector<std::string> default_search_path() {
   std::vector<std::string> dirs;
@@ -74,37 +77,49 @@ std::string mismatch(const char* what, uint32_t got, std::size_t want) {
 std::string check_kind(const haptel_descriptor& d) {
   switch (d.kind) {
     case HAPTEL_KIND_BACKEND: {
-      if (d.sizeof_robot_state != sizeof(haptel_robot_state)) return mismatch("haptel_robot_state", d.sizeof_robot_state, sizeof(haptel_robot_state));
-      if (d.sizeof_robot_command != sizeof(haptel_robot_command)) return mismatch("haptel_robot_command", d.sizeof_robot_command, sizeof(haptel_robot_command));
+      if (d.sizeof_robot_state != sizeof(haptel_robot_state))
+        return mismatch("haptel_robot_state", d.sizeof_robot_state, sizeof(haptel_robot_state));
+      if (d.sizeof_robot_command != sizeof(haptel_robot_command))
+        return mismatch("haptel_robot_command", d.sizeof_robot_command, sizeof(haptel_robot_command));
       const auto* vt = static_cast<const haptel_backend_vtable*>(d.vtable);
-      if (vt->struct_size < offsetof(haptel_backend_vtable, true_contacts)) return "backend vtable too small (" + std::to_string(vt->struct_size) + " bytes)";
-      const void* required[] = {reinterpret_cast<const void*>(vt->create), reinterpret_cast<const void*>(vt->destroy),
-                                reinterpret_cast<const void*>(vt->configure), reinterpret_cast<const void*>(vt->activate),
-                                reinterpret_cast<const void*>(vt->deactivate), reinterpret_cast<const void*>(vt->read_state),
-                                reinterpret_cast<const void*>(vt->write_command), reinterpret_cast<const void*>(vt->stop),
-                                reinterpret_cast<const void*>(vt->last_error)};
-      const char* names[] = {"create", "destroy", "configure", "activate", "deactivate", "read_state", "write_command", "stop", "last_error"};
+      if (vt->struct_size < offsetof(haptel_backend_vtable, true_contacts))
+        return "backend vtable too small (" + std::to_string(vt->struct_size) + " bytes)";
+      const void* required[] = {
+          reinterpret_cast<const void*>(vt->create),        reinterpret_cast<const void*>(vt->destroy),
+          reinterpret_cast<const void*>(vt->configure),     reinterpret_cast<const void*>(vt->activate),
+          reinterpret_cast<const void*>(vt->deactivate),    reinterpret_cast<const void*>(vt->read_state),
+          reinterpret_cast<const void*>(vt->write_command), reinterpret_cast<const void*>(vt->stop),
+          reinterpret_cast<const void*>(vt->last_error)};
+      const char* names[] = {"create",     "destroy",       "configure", "activate",  "deactivate",
+                             "read_state", "write_command", "stop",      "last_error"};
       for (std::size_t i = 0; i < std::size(required); ++i)
-        if (required[i] == nullptr) return std::string("required function '") + names[i] + "' is NULL in the backend vtable";
+        if (required[i] == nullptr)
+          return std::string("required function '") + names[i] + "' is NULL in the backend vtable";
       return "";
     }
     case HAPTEL_KIND_INPUT: {
-      if (d.sizeof_hand_sample != sizeof(haptel_hand_sample)) return mismatch("haptel_hand_sample", d.sizeof_hand_sample, sizeof(haptel_hand_sample));
+      if (d.sizeof_hand_sample != sizeof(haptel_hand_sample))
+        return mismatch("haptel_hand_sample", d.sizeof_hand_sample, sizeof(haptel_hand_sample));
       const auto* vt = static_cast<const haptel_input_vtable*>(d.vtable);
-      if (vt->struct_size < offsetof(haptel_input_vtable, feel)) return "input vtable too small (" + std::to_string(vt->struct_size) + " bytes)";
+      if (vt->struct_size < offsetof(haptel_input_vtable, feel))
+        return "input vtable too small (" + std::to_string(vt->struct_size) + " bytes)";
       if (!vt->create || !vt->destroy || !vt->start || !vt->stop || !vt->sample || !vt->last_error)
         return "a required function is NULL in the input vtable";
       return "";
     }
     case HAPTEL_KIND_HAPTIC: {
-      if (d.sizeof_haptic_site != sizeof(haptel_haptic_site)) return mismatch("haptel_haptic_site", d.sizeof_haptic_site, sizeof(haptel_haptic_site));
+      if (d.sizeof_haptic_site != sizeof(haptel_haptic_site))
+        return mismatch("haptel_haptic_site", d.sizeof_haptic_site, sizeof(haptel_haptic_site));
       const auto* vt = static_cast<const haptel_haptic_vtable*>(d.vtable);
-      if (vt->struct_size < sizeof(haptel_haptic_vtable)) return "haptic vtable too small (" + std::to_string(vt->struct_size) + " bytes)";
-      if (!vt->create || !vt->destroy || !vt->n_sites || !vt->site || !vt->start || !vt->stop || !vt->write || !vt->last_error)
+      if (vt->struct_size < sizeof(haptel_haptic_vtable))
+        return "haptic vtable too small (" + std::to_string(vt->struct_size) + " bytes)";
+      if (!vt->create || !vt->destroy || !vt->n_sites || !vt->site || !vt->start || !vt->stop || !vt->write ||
+          !vt->last_error)
         return "a required function is NULL in the haptic vtable";
       return "";
     }
-    default: return "unknown plug-in kind " + std::to_string(d.kind);
+    default:
+      return "unknown plug-in kind " + std::to_string(d.kind);
   }
 }
 
@@ -131,18 +146,22 @@ bool load_plugin_file(const std::string& path, PluginInfo& info, std::string& re
   std::memcpy(&entry, &sym, sizeof(entry));
   const haptel_descriptor* d = entry();
   if (d == nullptr) return refuse(std::string(HAPTEL_ENTRY_SYMBOL) + " returned NULL");
-  if (d->struct_size < kDescriptorPrefixSize) return refuse("descriptor too small (" + std::to_string(d->struct_size) + " bytes)");
+  if (d->struct_size < kDescriptorPrefixSize)
+    return refuse("descriptor too small (" + std::to_string(d->struct_size) + " bytes)");
   if (d->abi_major != HAPTEL_ABI_MAJOR)
     return refuse("built for ABI " + std::to_string(d->abi_major) + "." + std::to_string(d->abi_minor) +
-                  ", this runtime speaks ABI " + std::to_string(HAPTEL_ABI_MAJOR) + "." + std::to_string(HAPTEL_ABI_MINOR));
+                  ", this runtime speaks ABI " + std::to_string(HAPTEL_ABI_MAJOR) + "." +
+                  std::to_string(HAPTEL_ABI_MINOR));
   if (d->struct_size < kDescriptorV1Size)
-    return refuse("descriptor is " + std::to_string(d->struct_size) + " bytes, ABI 1.0 needs " + std::to_string(kDescriptorV1Size));
+    return refuse("descriptor is " + std::to_string(d->struct_size) + " bytes, ABI 1.0 needs " +
+                  std::to_string(kDescriptorV1Size));
   if (d->name == nullptr || d->name[0] == '\0') return refuse("descriptor has no name");
   if (d->version == nullptr) return refuse("descriptor has no version");
   if (d->vtable == nullptr) return refuse("descriptor has no function table");
   if (d->n_params > 0 && d->params == nullptr) return refuse("descriptor declares parameters but gives no table");
   for (uint32_t i = 0; i < d->n_params; ++i)
-    if (d->params[i].key == nullptr || d->params[i].type < HAPTEL_PARAM_BOOL || d->params[i].type > HAPTEL_PARAM_NUMBER_LIST)
+    if (d->params[i].key == nullptr || d->params[i].type < HAPTEL_PARAM_BOOL ||
+        d->params[i].type > HAPTEL_PARAM_NUMBER_LIST)
       return refuse("parameter " + std::to_string(i) + " of the schema has no key or an unknown type");
   if (std::string why = check_kind(*d); !why.empty()) return refuse(why);
   info.path = path;
@@ -165,8 +184,8 @@ Registry::Registry(std::vector<std::string> search_path) : search_path_(std::mov
         refused_.push_back({file, reason});
         continue;
       }
-      const bool taken = std::any_of(plugins_.begin(), plugins_.end(),
-                                     [&](const PluginInfo& p) { return p.name() == info.name(); });
+      const bool taken =
+          std::any_of(plugins_.begin(), plugins_.end(), [&](const PluginInfo& p) { return p.name() == info.name(); });
       (taken ? shadowed_ : plugins_).push_back(info);
     }
   }

@@ -24,11 +24,20 @@ std::string escaped(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -85,19 +94,21 @@ std::string summary_table(const json& s) {
   std::ostringstream html;
   html << "<table>\n";
   const std::string detail = s.value("outcome_detail", "");
-  row(html, "outcome", "<b>" + escaped(s.value("outcome", "?")) + "</b>" + (detail.empty() ? "" : " (" + escaped(detail) + ")"));
+  row(html, "outcome",
+      "<b>" + escaped(s.value("outcome", "?")) + "</b>" + (detail.empty() ? "" : " (" + escaped(detail) + ")"));
   row(html, "completion time", number(s, "completion_time_s", "%.2f s"));
   row(html, "config", escaped(s.value("config_file", "?")));
   for (const auto& p : s.value("plugins", json::array()))
     row(html, p.value("role", "?"), escaped(p.value("name", "?") + " " + p.value("version", "")));
   row(html, "mode, seed", escaped(s.value("mode", "?")) + ", " + std::to_string(s.value("seed", 0ULL)));
-  row(html, "duration", number(s, "duration_s", "%.3f s") + " in " + number(s, "wall_s", "%.2f s") + " wall, " +
-                            std::to_string(s.value("cycles", 0ULL)) + " cycles, " +
-                            std::to_string(s.value("deadline_misses", 0ULL)) + " deadline misses");
-  row(html, "max |τ_k| estimated / true", number(s, "max_tau_k_norm", "%.2f N·m") + " / " +
-                                              number(s, "true_max_tau_k_norm", "%.2f N·m"));
-  row(html, "max |f_w| estimated / true", number(s, "max_f_w_norm", "%.2f N") + " / " +
-                                              number(s, "true_max_f_w_norm", "%.2f N"));
+  row(html, "duration",
+      number(s, "duration_s", "%.3f s") + " in " + number(s, "wall_s", "%.2f s") + " wall, " +
+          std::to_string(s.value("cycles", 0ULL)) + " cycles, " + std::to_string(s.value("deadline_misses", 0ULL)) +
+          " deadline misses");
+  row(html, "max |τ_k| estimated / true",
+      number(s, "max_tau_k_norm", "%.2f N·m") + " / " + number(s, "true_max_tau_k_norm", "%.2f N·m"));
+  row(html, "max |f_w| estimated / true",
+      number(s, "max_f_w_norm", "%.2f N") + " / " + number(s, "true_max_f_w_norm", "%.2f N"));
   if (s.contains("haptic_frames") && s["haptic_frames"].is_object())
     for (const auto& [site, n] : s["haptic_frames"].items())
       row(html, "armband frames: " + site, n.is_number() ? std::to_string(n.get<long long>()) : "?");
@@ -157,8 +168,9 @@ std::string write_html_report(const std::string& dir_text, bool png) {
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>haptel trial: "
        << escaped(dir.filename().string()) << "</title><style>" << kStyle << "</style></head><body>\n"
        << "<h1>haptel trial report</h1>\n<p>" << escaped(fs::absolute(dir).string()) << "</p>\n"
-       << summary_table(summary) << "<h2>Over time</h2>\n" << inline_svg(dir / "timeline.svg")
-       << "<h2>The end effector's path</h2>\n" << inline_svg(dir / "paths.svg");
+       << summary_table(summary) << "<h2>Over time</h2>\n"
+       << inline_svg(dir / "timeline.svg") << "<h2>The end effector's path</h2>\n"
+       << inline_svg(dir / "paths.svg");
   if (fs::exists(dir / "camera.png"))
     html << "<h2>The wrist camera's last frame</h2>\n<img alt=\"wrist camera\" src=\"data:image/png;base64,"
          << base64(file_text(dir / "camera.png")) << "\">\n";

@@ -164,57 +164,64 @@ void write_trial_timeline(const log::LogTable& log, const std::string& dir, bool
   const Series& gt_f = log.column("gt_f");
   const bool truth = any_finite(gt_arm);
 
-  plot::write_figure(dir, "timeline", kWidth, kHeight, [&] {
-    const double tau_top = 1.15 * finite_max(tau_k, 1.0);
-    panel(0, t0, t1, 0, tau_top, "N·m", "(a) arm: |τ_k| estimated; shaded: the simulation's arm contacts");
-    if (truth) shade(t, gt_arm, 0, tau_top, plot::kSN);
-    trace(t, tau_k, plot::kArm);
-    box(false);
+  plot::write_figure(
+      dir, "timeline", kWidth, kHeight,
+      [&] {
+        const double tau_top = 1.15 * finite_max(tau_k, 1.0);
+        panel(0, t0, t1, 0, tau_top, "N·m", "(a) arm: |τ_k| estimated; shaded: the simulation's arm contacts");
+        if (truth) shade(t, gt_arm, 0, tau_top, plot::kSN);
+        trace(t, tau_k, plot::kArm);
+        box(false);
 
-    const double f_top = 1.15 * std::max({finite_max(f_w, 1.0), finite_max(f_k, 1.0), finite_max(gt_f, 1.0)});
-    panel(1, t0, t1, 0, f_top, "N", "(b) forces: |f_w| (hand), |f_k| (arm) estimated; shaded: the hand's contacts");
-    if (truth) shade(t, gt_hand, 0, f_top, plot::kHN);
-    trace(t, f_w, plot::kHand);
-    trace(t, f_k, plot::kArm);
-    if (any_finite(gt_f)) trace(t, gt_f, plot::kGrey, 2, 1.2);
-    key({{plot::kHand, 1, "|f_w| hand/wrist"}, {plot::kArm, 1, "|f_k| arm"}, {plot::kGrey, 2, "true |F| (simulation)"}},
-        t0, t1, f_top);
-    box(false);
+        const double f_top = 1.15 * std::max({finite_max(f_w, 1.0), finite_max(f_k, 1.0), finite_max(gt_f, 1.0)});
+        panel(1, t0, t1, 0, f_top, "N", "(b) forces: |f_w| (hand), |f_k| (arm) estimated; shaded: the hand's contacts");
+        if (truth) shade(t, gt_hand, 0, f_top, plot::kHN);
+        trace(t, f_w, plot::kHand);
+        trace(t, f_k, plot::kArm);
+        if (any_finite(gt_f)) trace(t, gt_f, plot::kGrey, 2, 1.2);
+        key({{plot::kHand, 1, "|f_w| hand/wrist"},
+             {plot::kArm, 1, "|f_k| arm"},
+             {plot::kGrey, 2, "true |F| (simulation)"}},
+            t0, t1, f_top);
+        box(false);
 
-    panel(2, t0, t1, -0.2, 4.6, "", "(c) channels: estimated (solid) and true contact (dashed)");
-    const auto lane = [&](const Series& s, double base, Colour c, int style) {
-      Series y(s.size());
-      for (std::size_t i = 0; i < s.size(); ++i) y[i] = std::isfinite(s[i]) ? base + 0.8 * (s[i] > 0.5) : std::nan("");
-      trace(t, y, c, style, 2.0);
-    };
-    lane(log.column("ua_on"), 3.4, plot::kArm, 1);
-    if (truth) lane(gt_arm, 2.4, plot::kArm, 2);
-    lane(log.column("fa_on"), 1.2, plot::kHand, 1);
-    if (truth) lane(gt_hand, 0.2, plot::kHand, 2);
-    plcol0(plot::kBlack);
-    plot::text_size(0.72);
-    plptex(t0 + 0.005 * (t1 - t0), 4.35, 1, 0, 0, "upper-arm armband (arm)");
-    plptex(t0 + 0.005 * (t1 - t0), 2.15, 1, 0, 0, "forearm armband (hand/wrist)");
-    plot::text_size(1.0);
-    plcol0(plot::kBlack);
-    plbox("bcst", 0, 0, "bc", 0, 0);
+        panel(2, t0, t1, -0.2, 4.6, "", "(c) channels: estimated (solid) and true contact (dashed)");
+        const auto lane = [&](const Series& s, double base, Colour c, int style) {
+          Series y(s.size());
+          for (std::size_t i = 0; i < s.size(); ++i)
+            y[i] = std::isfinite(s[i]) ? base + 0.8 * (s[i] > 0.5) : std::nan("");
+          trace(t, y, c, style, 2.0);
+        };
+        lane(log.column("ua_on"), 3.4, plot::kArm, 1);
+        if (truth) lane(gt_arm, 2.4, plot::kArm, 2);
+        lane(log.column("fa_on"), 1.2, plot::kHand, 1);
+        if (truth) lane(gt_hand, 0.2, plot::kHand, 2);
+        plcol0(plot::kBlack);
+        plot::text_size(0.72);
+        plptex(t0 + 0.005 * (t1 - t0), 4.35, 1, 0, 0, "upper-arm armband (arm)");
+        plptex(t0 + 0.005 * (t1 - t0), 2.15, 1, 0, 0, "forearm armband (hand/wrist)");
+        plot::text_size(1.0);
+        plcol0(plot::kBlack);
+        plbox("bcst", 0, 0, "bc", 0, 0);
 
-    panel(3, t0, t1, 0, 270, "0–255", "(d) motor values sent (Eq. 14): forearm 1–4 red, upper arm 1–4 blue");
-    const Colour fa_colours[4] = {plot::kHand, plot::kHW, plot::kHN, plot::kOrange};
-    const Colour ua_colours[4] = {plot::kArm, plot::kSW, plot::kSN, plot::kPurple};
-    for (int m = 1; m <= 4; ++m) {
-      trace(t, log.column("fa_m" + std::to_string(m)), fa_colours[m - 1]);
-      trace(t, log.column("ua_m" + std::to_string(m)), ua_colours[m - 1], 2);
-    }
-    box(false);
+        panel(3, t0, t1, 0, 270, "0–255", "(d) motor values sent (Eq. 14): forearm 1–4 red, upper arm 1–4 blue");
+        const Colour fa_colours[4] = {plot::kHand, plot::kHW, plot::kHN, plot::kOrange};
+        const Colour ua_colours[4] = {plot::kArm, plot::kSW, plot::kSN, plot::kPurple};
+        for (int m = 1; m <= 4; ++m) {
+          trace(t, log.column("fa_m" + std::to_string(m)), fa_colours[m - 1]);
+          trace(t, log.column("ua_m" + std::to_string(m)), ua_colours[m - 1], 2);
+        }
+        box(false);
 
-    panel(4, t0, t1, -0.3, 7.3, "", "(e) isolation (most distal joint with τ_k, 0 none), clutch (shaded), safety code");
-    shade(t, log.column("clutch"), -0.3, 7.3, plot::kSoftFill);
-    trace(t, log.column("iso"), plot::kArm, 1, 2.0);
-    trace(t, log.column("safety"), plot::kHand, 2, 2.0);
-    key({{plot::kArm, 1, "isolation (joint)"}, {plot::kHand, 2, "safety code"}}, t0, t1, 7.3);
-    box(true);
-  }, png);
+        panel(4, t0, t1, -0.3, 7.3, "",
+              "(e) isolation (most distal joint with τ_k, 0 none), clutch (shaded), safety code");
+        shade(t, log.column("clutch"), -0.3, 7.3, plot::kSoftFill);
+        trace(t, log.column("iso"), plot::kArm, 1, 2.0);
+        trace(t, log.column("safety"), plot::kHand, 2, 2.0);
+        key({{plot::kArm, 1, "isolation (joint)"}, {plot::kHand, 2, "safety code"}}, t0, t1, 7.3);
+        box(true);
+      },
+      png);
 }
 
 }  // namespace haptel::report

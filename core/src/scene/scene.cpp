@@ -70,15 +70,17 @@ bool read_bool(const Where& w, const YAML::Node& node, const std::string& field)
   }
 }
 
-std::vector<double> read_numbers(const Where& w, const YAML::Node& node, const std::string& field,
-                                 std::size_t n_min, std::size_t n_max) {
+std::vector<double> read_numbers(const Where& w, const YAML::Node& node, const std::string& field, std::size_t n_min,
+                                 std::size_t n_max) {
   if (!node.IsSequence()) w.fail(node, field, "expected a list of numbers, e.g. [0.1, 0.2, 0.3]");
   if (node.size() < n_min || node.size() > n_max) {
-    const std::string want = n_min == n_max ? std::to_string(n_min) : std::to_string(n_min) + " to " + std::to_string(n_max);
+    const std::string want =
+        n_min == n_max ? std::to_string(n_min) : std::to_string(n_min) + " to " + std::to_string(n_max);
     w.fail(node, field, "expected " + want + " numbers, got " + std::to_string(node.size()));
   }
   std::vector<double> out;
-  for (std::size_t i = 0; i < node.size(); ++i) out.push_back(read_number(w, node[i], field + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < node.size(); ++i)
+    out.push_back(read_number(w, node[i], field + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -90,7 +92,8 @@ Eigen::Vector3d read_vec3(const Where& w, const YAML::Node& node, const std::str
 std::array<double, 3> read_colour(const Where& w, const YAML::Node& node, const std::string& field) {
   const auto v = read_numbers(w, node, field, 3, 3);
   for (std::size_t i = 0; i < 3; ++i)
-    if (v[i] < 0.0 || v[i] > 1.0) w.fail(node[i], field + "[" + std::to_string(i) + "]", "expected an RGB value in [0, 1]");
+    if (v[i] < 0.0 || v[i] > 1.0)
+      w.fail(node[i], field + "[" + std::to_string(i) + "]", "expected an RGB value in [0, 1]");
   return {v[0], v[1], v[2]};
 }
 
@@ -115,9 +118,10 @@ Eigen::Isometry3d read_pose(const Where& w, const YAML::Node& node, const std::s
   T.translation() = read_vec3(w, node["xyz"], field + ".xyz");
   if (node["rpy"]) {
     const Eigen::Vector3d rpy = read_vec3(w, node["rpy"], field + ".rpy");
-    T.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                     .toRotationMatrix();
+    T.linear() =
+        (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
   }
   return T;
 }
@@ -156,7 +160,8 @@ Eigen::Vector3d read_size(const Where& w, const YAML::Node& node, const std::str
   return size;
 }
 
-SceneObject read_object(const Where& w, const YAML::Node& node, const std::string& field, const std::string& default_material) {
+SceneObject read_object(const Where& w, const YAML::Node& node, const std::string& field,
+                        const std::string& default_material) {
   check_keys(w, node, field, {"name", "shape", "size", "pose", "material", "mass", "static", "colour"});
   SceneObject o;
   o.line = line_of(node);
@@ -178,7 +183,8 @@ SceneObject read_object(const Where& w, const YAML::Node& node, const std::strin
   o.colour = node["colour"] ? read_colour(w, node["colour"], field + ".colour") : o.material.colour;
   o.is_static = node["static"] ? read_bool(w, node["static"], field + ".static") : false;
   if (node["mass"]) {
-    if (o.is_static) w.fail(node["mass"], field + ".mass", "a static object has no mass; remove 'mass' or set static: false");
+    if (o.is_static)
+      w.fail(node["mass"], field + ".mass", "a static object has no mass; remove 'mass' or set static: false");
     o.mass_kg = read_number(w, node["mass"], field + ".mass");
     if (!(o.mass_kg > 0.0)) w.fail(node["mass"], field + ".mass", "expected a positive mass in kg");
   } else if (!o.is_static) {
@@ -233,9 +239,12 @@ const Material& material(const std::string& name) {
 
 double SceneObject::volume() const {
   switch (shape) {
-    case Shape::Box: return size.x() * size.y() * size.z();
-    case Shape::Cylinder: return kPi * size.x() * size.x() * size.y();
-    case Shape::Sphere: return 4.0 / 3.0 * kPi * size.x() * size.x() * size.x();
+    case Shape::Box:
+      return size.x() * size.y() * size.z();
+    case Shape::Cylinder:
+      return kPi * size.x() * size.x() * size.y();
+    case Shape::Sphere:
+      return 4.0 / 3.0 * kPi * size.x() * size.x() * size.x();
   }
   return 0.0;
 }
@@ -244,10 +253,12 @@ double SceneObject::bottom_z(const Eigen::Isometry3d& T_B_now) const {
   const Eigen::Matrix3d& R = T_B_now.linear();
   const double cz = T_B_now.translation().z();
   switch (shape) {
-    case Shape::Sphere: return cz - size.x();
+    case Shape::Sphere:
+      return cz - size.x();
     case Shape::Box: {
       // Half extent along B's z of a rotated box: sum of |R(2, i)| * half size i.
-      const double h = 0.5 * (std::abs(R(2, 0)) * size.x() + std::abs(R(2, 1)) * size.y() + std::abs(R(2, 2)) * size.z());
+      const double h =
+          0.5 * (std::abs(R(2, 0)) * size.x() + std::abs(R(2, 1)) * size.y() + std::abs(R(2, 2)) * size.z());
       return cz - h;
     }
     case Shape::Cylinder: {
@@ -282,7 +293,8 @@ Scene parse_scene(const std::string& yaml_text, const std::string& file) {
     throw SceneError(file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
   const Where w{file};
-  if (!root.IsMap()) throw SceneError(file + ":1: expected a map with 'table', 'objects', ... (see assets/scenes/README.md)");
+  if (!root.IsMap())
+    throw SceneError(file + ":1: expected a map with 'table', 'objects', ... (see assets/scenes/README.md)");
   check_keys(w, root, "", {"name", "description", "gravity", "table", "robot", "objects", "target", "forces"});
 
   Scene s;
@@ -324,14 +336,16 @@ Scene parse_scene(const std::string& yaml_text, const std::string& file) {
     for (std::size_t i = 0; i < objs.size(); ++i) {
       const std::string field = "objects[" + std::to_string(i) + "]";
       SceneObject o = read_object(w, objs[i], field, "hard");
-      if (!names.insert(o.name).second) w.fail(objs[i]["name"], field + ".name", "duplicate object name '" + o.name + "'");
+      if (!names.insert(o.name).second)
+        w.fail(objs[i]["name"], field + ".name", "duplicate object name '" + o.name + "'");
       s.objects.push_back(std::move(o));
     }
   }
 
   if (root["target"]) {
     s.target = read_string(w, root["target"], "target");
-    if (!s.target.empty() && s.find(s.target) == nullptr) w.fail(root["target"], "target", "no object named '" + s.target + "'");
+    if (!s.target.empty() && s.find(s.target) == nullptr)
+      w.fail(root["target"], "target", "no object named '" + s.target + "'");
   } else if (s.find("ball") == nullptr) {
     s.target.clear();  // no ball, no task
   }
@@ -340,7 +354,8 @@ Scene parse_scene(const std::string& yaml_text, const std::string& file) {
 
   if (const YAML::Node forces = root["forces"]) {
     if (!forces.IsSequence()) w.fail(forces, "forces", "expected a list of scripted forces");
-    for (std::size_t i = 0; i < forces.size(); ++i) s.forces.push_back(read_force(w, forces[i], "forces[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < forces.size(); ++i)
+      s.forces.push_back(read_force(w, forces[i], "forces[" + std::to_string(i) + "]"));
   }
   return s;
 }

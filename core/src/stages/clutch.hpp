@@ -14,8 +14,8 @@
 namespace haptel::stages {
 
 struct ClutchInput {
-  bool clutch_pressed = false;   // the operator's clutch key
-  bool tracking_valid = false;   // the tracker sees the hand (and the sample is finite)
+  bool clutch_pressed = false;                // the operator's clutch key
+  bool tracking_valid = false;                // the tracker sees the hand (and the sample is finite)
   Isometry3d T_L_H = Isometry3d::Identity();  // hand pose in the tracker frame L
   Isometry3d T_B_E = Isometry3d::Identity();  // measured end-effector pose in the robot base B
 };

@@ -57,7 +57,7 @@ std::vector<SurfacePoint> sample_surface(const model::Primitive& primitive, doub
 bool inside(const model::Primitive& primitive, const Vector3d& p_G, double margin_m);
 
 struct LocatedContact {
-  bool found = false;        // false: no candidate explains τ_k with a pushing force
+  bool found = false;               // false: no candidate explains τ_k with a pushing force
   Vector3d f_B = Vector3d::Zero();  // N, the contact force on the robot, in B
   Vector3d p_B = Vector3d::Zero();  // m, the located contact point, in B
   Vector3d n_B = Vector3d::Zero();  // its outward normal

@@ -6,9 +6,7 @@
 
 namespace haptel::stages {
 
-Vector6 torques_from_currents(const Vector6& current_A, const Vector6& k_tau) {
-  return k_tau.cwiseProduct(current_A);
-}
+Vector6 torques_from_currents(const Vector6& current_A, const Vector6& k_tau) { return k_tau.cwiseProduct(current_A); }
 
 Vector6 hand_gravity_wrench(const Matrix3d& R_B_S, double hand_mass, const Vector3d& r_H_S, const Vector3d& g_B) {
   const Vector3d f_g = R_B_S.transpose() * (hand_mass * g_B);
@@ -116,8 +114,8 @@ void StaticEstimator::finish_arm(const EstimatorInput& in, ContactEstimate& out)
       return;
     }
   }
-  out.w_k_E = link_contact_wrench(in.J_B_E, in.T_B_E, in.c_link_B[static_cast<std::size_t>(joint - 1)], joint, out.tau_k,
-                                  config_.link_force_damping);
+  out.w_k_E = link_contact_wrench(in.J_B_E, in.T_B_E, in.c_link_B[static_cast<std::size_t>(joint - 1)], joint,
+                                  out.tau_k, config_.link_force_damping);
 }
 
 void StaticEstimator::estimate(const EstimatorInput& in, ContactEstimate& out) const {

@@ -53,18 +53,18 @@ namespace haptel::stages {
 enum class ArmWrenchMap { Consistent, PaperLiteral, ContactLink, ContactPoint };
 
 struct StaticEstimatorConfig {
-  Vector6 k_tau = (Vector6() << 13.2, 13.2, 13.2, 9.3, 9.3, 9.3).finished();      // N·m/A (Eq. 3)
-  Vector6 friction_L = (Vector6() << 7.8, 11.0, 8.0, 2.0, 2.0, 2.0).finished();   // N·m (Eq. 12)
-  double friction_slope = 50.0;                                                    // s/rad (Eq. 12)
+  Vector6 k_tau = (Vector6() << 13.2, 13.2, 13.2, 9.3, 9.3, 9.3).finished();     // N·m/A (Eq. 3)
+  Vector6 friction_L = (Vector6() << 7.8, 11.0, 8.0, 2.0, 2.0, 2.0).finished();  // N·m (Eq. 12)
+  double friction_slope = 50.0;                                                  // s/rad (Eq. 12)
   // Viscous friction b_i q̇_i added to Eq. 12 (ours; the paper's fit has none, so the default is zero):
   // the UR's gearboxes show it at speed, and `haptel calibrate` identifies it with K_τ and L.
-  Vector6 friction_viscous = Vector6::Zero();                                      // N·m·s/rad
-  double hand_mass = 0.5;                                                          // kg (Eq. 7)
-  Vector3d r_H_S = Vector3d(0.0, 0.0, 0.06);  // m, sensor origin -> hand CoG, in S (Eq. 8)
-  Vector3d g_B = Vector3d(0.0, 0.0, -9.81);   // m/s², gravity in B
+  Vector6 friction_viscous = Vector6::Zero();  // N·m·s/rad
+  double hand_mass = 0.5;                      // kg (Eq. 7)
+  Vector3d r_H_S = Vector3d(0.0, 0.0, 0.06);   // m, sensor origin -> hand CoG, in S (Eq. 8)
+  Vector3d g_B = Vector3d(0.0, 0.0, -9.81);    // m/s², gravity in B
   ArmWrenchMap arm_wrench_map = ArmWrenchMap::Consistent;
-  double pinv_damping = 1e-4;                 // μ of the damped pseudo-inverse (Eq. 13, consistent)
-  double link_force_damping = 2.5e-3;         // m², μ of contact_link: levers under ~5 cm are not trusted
+  double pinv_damping = 1e-4;          // μ of the damped pseudo-inverse (Eq. 13, consistent)
+  double link_force_damping = 2.5e-3;  // m², μ of contact_link: levers under ~5 cm are not trusted
   // Eq. 8 beyond gravity (ours; the paper compensates the weight only): the load the hand's own inertia
   // puts on the sensor, −m_H a_cog, is taken out too, so a sudden stop does not read as a hand contact.
   bool hand_inertia = false;
@@ -116,8 +116,7 @@ Vector6 rotate_wrench(const Matrix3d& R, const Vector6& w);
 Vector6 link_contact_wrench(const Matrix6& J_B_E, const Isometry3d& T_B_E, const Vector3d& c_B, int joint,
                             const Vector6& tau_k, double damping);
 // Eq. 13 in the chosen form (Consistent or PaperLiteral).
-Vector6 arm_wrench(const Matrix6& J_B_E, const Matrix3d& R_B_E, const Vector6& tau_k, ArmWrenchMap map,
-                   double damping);
+Vector6 arm_wrench(const Matrix6& J_B_E, const Matrix3d& R_B_E, const Vector6& tau_k, ArmWrenchMap map, double damping);
 
 class StaticEstimator {
  public:

@@ -29,8 +29,7 @@ Vector6 dls_step(const Matrix6& J_B_E, const Vector6& e, const Vector6& weights,
   return Eigen::LDLT<Matrix6>(A).solve(Jw.transpose() * ew);
 }
 
-Vector6 ik_velocity(const Matrix6& J_B_E, const Isometry3d& T_B_E, const Isometry3d& T_B_D,
-                    const IkDlsConfig& config) {
+Vector6 ik_velocity(const Matrix6& J_B_E, const Isometry3d& T_B_E, const Isometry3d& T_B_D, const IkDlsConfig& config) {
   return config.kp * dls_step(J_B_E, pose_error(T_B_E, T_B_D), config.weights, config.lambda);
 }
 

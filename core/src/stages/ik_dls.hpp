@@ -13,9 +13,9 @@
 namespace haptel::stages {
 
 struct IkDlsConfig {
-  double lambda = 1e-3;              // damping λ; > 0 keeps the step bounded near singularities
-  double kp = 10.0;                  // K_p, 1/s
-  Vector6 weights = Vector6::Ones(); // w_x w_y w_z (1/m·m = per metre) and w_rx w_ry w_rz (per rad)
+  double lambda = 1e-3;               // damping λ; > 0 keeps the step bounded near singularities
+  double kp = 10.0;                   // K_p, 1/s
+  Vector6 weights = Vector6::Ones();  // w_x w_y w_z (1/m·m = per metre) and w_rx w_ry w_rz (per rad)
 };
 
 // e of Eq. 2: [p_D − p_E (m); rotation vector of R_B_D R_B_Eᵀ (rad, |θ| ≤ π)], in B.
@@ -25,7 +25,6 @@ Vector6 pose_error(const Isometry3d& T_B_E, const Isometry3d& T_B_D);
 Vector6 dls_step(const Matrix6& J_B_E, const Vector6& e, const Vector6& weights, double lambda);
 
 // q̇ = K_p Δq, before any limit.
-Vector6 ik_velocity(const Matrix6& J_B_E, const Isometry3d& T_B_E, const Isometry3d& T_B_D,
-                    const IkDlsConfig& config);
+Vector6 ik_velocity(const Matrix6& J_B_E, const Isometry3d& T_B_E, const Isometry3d& T_B_D, const IkDlsConfig& config);
 
 }  // namespace haptel::stages

@@ -60,8 +60,8 @@ const Vector6& MomentumObserver::lag(const Vector6& x, double dt) {
   return lagged_;
 }
 
-const Vector6& MomentumObserver::update(const Vector6& p, const Vector6& tau, const Vector6& Ct_qd,
-                                        const Vector6& g, const Vector6& F, double dt, const Vector6& qd_change) {
+const Vector6& MomentumObserver::update(const Vector6& p, const Vector6& tau, const Vector6& Ct_qd, const Vector6& g,
+                                        const Vector6& F, double dt, const Vector6& qd_change) {
   const double k = config_.gain;
   const Vector6 a = tau + Ct_qd - g - F;
   // The model part by the trapezoidal rule (its O(dt²) error would otherwise show up in r as

@@ -54,8 +54,8 @@ class MomentumObserver {
   // previous sample's; on a joint where it exceeds pulse_accel · dt, the period's momentum change that
   // the torque samples do not explain (the unseen pulse, or an impact: one looks like the other within a
   // period) is taken as sampling error, i.e. added to sampling_uncertainty(), not read as contact.
-  const Vector6& update(const Vector6& p, const Vector6& tau, const Vector6& Ct_qd, const Vector6& g,
-                        const Vector6& F, double dt, const Vector6& qd_change = Vector6::Zero());
+  const Vector6& update(const Vector6& p, const Vector6& tau, const Vector6& Ct_qd, const Vector6& g, const Vector6& F,
+                        double dt, const Vector6& qd_change = Vector6::Zero());
   const Vector6& residual() const { return r_; }
   // Bound of r's error from sampling: τ is known only at the samples, so when it changes by Δ within a
   // period (a sudden stop's braking torque) the trapezoidal integral can be off by |Δ| dt / 2 for a step,

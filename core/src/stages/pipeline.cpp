@@ -66,8 +66,8 @@ bool measurements_finite(const haptel_robot_state& s, const EstimatorInput& in) 
 // Where the operator's hand sends the robot: clutch (Eq. 4) -> pose map (Eq. 5) -> workspace -> IK
 // (Eq. 2) -> limits.
 struct Motion {
-  bool tracking = false;         // the hand sample holds a valid pose
-  bool engaged = false;          // the clutch couples hand and robot
+  bool tracking = false;  // the hand sample holds a valid pose
+  bool engaged = false;   // the clutch couples hand and robot
   Isometry3d T_B_D = Isometry3d::Identity();
   Vector6 qd = Vector6::Zero();  // rad/s
   bool clipped = false;          // T_B_D was outside the workspace box
@@ -91,7 +91,7 @@ struct Pipeline::Impl {
   PipelineConfig cfg;
   StaticEstimator estimator;
   std::optional<ObserverEstimator> observer;  // the momentum observer's arm estimate
-  std::optional<ContactLocator> locator;       // the contact_point map's
+  std::optional<ContactLocator> locator;      // the contact_point map's
   HandInertia hand_inertia;
   std::array<std::size_t, kJoints> link_of_joint{};
   std::array<Vector3d, kJoints> cog_of_joint{};
@@ -110,13 +110,15 @@ Pipeline::Impl::Impl(const PipelineConfig& config, const model::RobotModel& m)
   T_E_S = model.T_S_E().inverse(Eigen::Isometry);
   // Eq. 7-8 must use the hand that g(q) includes, or a resting hand would show up as a contact.
   const double tol = 1e-9;
-  if (std::abs(model.hand_mass_kg() - cfg.estimation.hand_mass) > tol || (model.hand_cog_E() - cfg.hand_cog_E).norm() > tol)
+  if (std::abs(model.hand_mass_kg() - cfg.estimation.hand_mass) > tol ||
+      (model.hand_cog_E() - cfg.hand_cog_E).norm() > tol)
     throw std::invalid_argument("robot.hand_mass, robot.hand_cog: the robot model was built with another hand (" +
                                 std::to_string(model.hand_mass_kg()) +
                                 " kg); build it from stages::model_spec_from_config()");
   if ((model.spec().gravity_B - cfg.estimation.g_B).norm() > tol)
-    throw std::invalid_argument("robot.gravity: the robot model was built with another gravity vector; build it "
-                                "from stages::model_spec_from_config()");
+    throw std::invalid_argument(
+        "robot.gravity: the robot model was built with another gravity vector; build it "
+        "from stages::model_spec_from_config()");
   cfg.estimation.r_H_S = model.hand_cog_S();  // Eq. 8's r_H: sensor origin -> hand CoG, in S
   estimator = StaticEstimator(cfg.estimation);
   hand_inertia = HandInertia(cfg.estimation.hand_mass, cfg.estimation.r_H_S);
@@ -276,12 +278,10 @@ Motion Pipeline::Impl::motion(const haptel_hand_sample& hand, const EstimatorInp
 }
 
 // The safety monitor's verdict on this cycle's estimates and command; a stop zeroes the command.
-void Pipeline::Impl::guard(const haptel_robot_state& s, const ContactEstimate& est, Motion& motion,
-                           CycleResult& out) {
+void Pipeline::Impl::guard(const haptel_robot_state& s, const ContactEstimate& est, Motion& motion, CycleResult& out) {
   SafetyInput si;
   si.backend_safety_mode = s.safety_mode;
-  si.estimate_finite = est.w_w_E.allFinite() && est.tau_e.allFinite() && est.tau_k.allFinite() &&
-                       est.w_k_E.allFinite();
+  si.estimate_finite = est.w_w_E.allFinite() && est.tau_e.allFinite() && est.tau_k.allFinite() && est.w_k_E.allFinite();
   si.command_finite = motion.finite && motion.qd.allFinite() && std::isfinite(g_r);
   si.f_ee_E = est.w_w_E.head<3>() + est.w_k_E.head<3>();
   si.tau_ext = est.tau_e + est.tau_k;

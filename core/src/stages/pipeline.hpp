@@ -22,8 +22,8 @@ namespace haptel::stages {
 
 struct HapticChannels {
   // Motor values of Eq. 14, integers 0..255 (the armband's byte), and whether the channel is active.
-  std::array<double, 4> forearm{};   // from w_w (hand/wrist)
-  std::array<double, 4> upper_arm{}; // from w_k (arm)
+  std::array<double, 4> forearm{};    // from w_w (hand/wrist)
+  std::array<double, 4> upper_arm{};  // from w_k (arm)
   bool forearm_active = false;
   bool upper_arm_active = false;
 };
@@ -38,10 +38,10 @@ struct CycleResult {
   Isometry3d T_B_E = Isometry3d::Identity();  // measured end-effector pose
   Vector6 qd_command = Vector6::Zero();       // rad/s, the joint velocities commanded (zero unless moving)
   bool clutch_engaged = false;
-  bool state_finite = true;    // false: nothing was estimated, the robot is stopped
+  bool state_finite = true;  // false: nothing was estimated, the robot is stopped
   int safety_code = kSafetyNormal;
-  bool stop = false;           // the safety monitor demands a stop: the runtime stops the robot and ends
-  char safety_detail[96] = {}; // why, for the summary
+  bool stop = false;            // the safety monitor demands a stop: the runtime stops the robot and ends
+  char safety_detail[96] = {};  // why, for the summary
 };
 
 class Pipeline {

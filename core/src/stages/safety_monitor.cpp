@@ -41,8 +41,8 @@ SafetyVerdict check_safety(const SafetyInput& in, const SafetyConfig& config) {
     const double t = std::abs(in.tau_ext[i]);
     const double t_max = std::min(config.soft.joint_torque_Nm[i], config.protective.joint_torque_Nm[i]);
     if (t > t_max) {
-      trip(kSafetyJointTorque, "joint %d external torque %.1f N·m > %.1f N·m (UR stops at %.0f)", i + 1, t,
-           t_max, config.protective.joint_torque_Nm[i]);
+      trip(kSafetyJointTorque, "joint %d external torque %.1f N·m > %.1f N·m (UR stops at %.0f)", i + 1, t, t_max,
+           config.protective.joint_torque_Nm[i]);
       return v;
     }
   }

@@ -21,11 +21,11 @@ namespace haptel::stages {
 // Safety codes, logged in the `safety` column and reported in summary.json.
 enum SafetyCode : int {
   kSafetyNormal = 0,
-  kSafetyEeForce = 1,       // end-effector force above the limit
-  kSafetyJointTorque = 2,   // estimated external joint torque above the limit
-  kSafetyNonFinite = 3,     // a NaN/inf in the state or command
-  kSafetyBackendStop = 4,   // the robot itself reports a protective/emergency stop
-  kSafetyWorkspace = 5,     // desired pose outside the workspace box (command clipped, not a stop)
+  kSafetyEeForce = 1,      // end-effector force above the limit
+  kSafetyJointTorque = 2,  // estimated external joint torque above the limit
+  kSafetyNonFinite = 3,    // a NaN/inf in the state or command
+  kSafetyBackendStop = 4,  // the robot itself reports a protective/emergency stop
+  kSafetyWorkspace = 5,    // desired pose outside the workspace box (command clipped, not a stop)
 };
 
 struct SafetyLimits {
@@ -39,16 +39,16 @@ struct SafetyConfig {
 };
 
 struct SafetyInput {
-  bool state_finite = true;     // q, q̇, currents, wrench
-  bool estimate_finite = true;  // w_w, τ_e, τ_k, w_k
-  bool command_finite = true;   // q̇ command, g_r
+  bool state_finite = true;                            // q, q̇, currents, wrench
+  bool estimate_finite = true;                         // w_w, τ_e, τ_k, w_k
+  bool command_finite = true;                          // q̇ command, g_r
   int32_t backend_safety_mode = HAPTEL_SAFETY_NORMAL;  // haptel_safety_mode from the robot state
-  Vector3d f_ee_E = Vector3d::Zero();      // N, f_w + f_k in E
-  Vector6 tau_ext = Vector6::Zero();       // N·m, τ_e + τ_k
+  Vector3d f_ee_E = Vector3d::Zero();                  // N, f_w + f_k in E
+  Vector6 tau_ext = Vector6::Zero();                   // N·m, τ_e + τ_k
 };
 
 struct SafetyVerdict {
-  int code = 0;       // stages::SafetyCode (0 normal)
+  int code = 0;  // stages::SafetyCode (0 normal)
   bool stop = false;
   char detail[96] = {};
 };

@@ -15,8 +15,8 @@ template <int N>
 Eigen::Matrix<double, N, 1> fixed_list(const config::Values& v, const std::string& key) {
   const std::vector<double> xs = v.numbers(key);
   if (static_cast<int>(xs.size()) != N)
-    throw ConfigError(key + ": expected " + std::to_string(N) + " numbers, got " + std::to_string(xs.size()) +
-                      " ('" + v.string(key) + "')");
+    throw ConfigError(key + ": expected " + std::to_string(N) + " numbers, got " + std::to_string(xs.size()) + " ('" +
+                      v.string(key) + "')");
   Eigen::Matrix<double, N, 1> out;
   for (int i = 0; i < N; ++i) {
     if (!std::isfinite(xs[static_cast<std::size_t>(i)])) throw ConfigError(key + ": expected finite numbers");
@@ -70,20 +70,30 @@ PipelineConfig read_pipeline_config(const config::Values& v) {
                       v.string("control.workspace_min") + "' vs '" + v.string("control.workspace_max") + "'");
   // estimation
   const std::string& estimator = v.string("estimation.estimator");
-  if (estimator == "static") c.estimator = EstimatorKind::Static;
-  else if (estimator == "momentum_observer") c.estimator = EstimatorKind::MomentumObserver;
-  else throw ConfigError("estimation.estimator: expected static or momentum_observer, got '" + estimator + "'");
+  if (estimator == "static")
+    c.estimator = EstimatorKind::Static;
+  else if (estimator == "momentum_observer")
+    c.estimator = EstimatorKind::MomentumObserver;
+  else
+    throw ConfigError("estimation.estimator: expected static or momentum_observer, got '" + estimator + "'");
   c.estimation.k_tau = positive_list<6>(v, "estimation.k_tau");
   c.estimation.friction_L = positive_list<6>(v, "estimation.friction_L", true);
   c.estimation.friction_slope = positive(v, "estimation.friction_slope");
   c.estimation.friction_viscous = positive_list<6>(v, "estimation.friction_viscous", true);
   c.estimation.hand_inertia = v.boolean("estimation.hand_inertia");
   const std::string& map = v.string("estimation.arm_wrench_map");
-  if (map == "consistent") c.estimation.arm_wrench_map = ArmWrenchMap::Consistent;
-  else if (map == "paper_literal") c.estimation.arm_wrench_map = ArmWrenchMap::PaperLiteral;
-  else if (map == "contact_link") c.estimation.arm_wrench_map = ArmWrenchMap::ContactLink;
-  else if (map == "contact_point") c.estimation.arm_wrench_map = ArmWrenchMap::ContactPoint;
-  else throw ConfigError("estimation.arm_wrench_map: expected consistent, paper_literal, contact_link or contact_point, got '" + map + "'");
+  if (map == "consistent")
+    c.estimation.arm_wrench_map = ArmWrenchMap::Consistent;
+  else if (map == "paper_literal")
+    c.estimation.arm_wrench_map = ArmWrenchMap::PaperLiteral;
+  else if (map == "contact_link")
+    c.estimation.arm_wrench_map = ArmWrenchMap::ContactLink;
+  else if (map == "contact_point")
+    c.estimation.arm_wrench_map = ArmWrenchMap::ContactPoint;
+  else
+    throw ConfigError(
+        "estimation.arm_wrench_map: expected consistent, paper_literal, contact_link or contact_point, got '" + map +
+        "'");
   c.locator.spacing_m = positive(v, "estimation.contact_point_spacing");
   c.locator.tangential_sigma_N = positive(v, "estimation.contact_tangential_sigma");
   c.locator.force_sigma_N = positive(v, "estimation.contact_force_sigma");
@@ -104,9 +114,12 @@ PipelineConfig read_pipeline_config(const config::Values& v) {
   c.haptic.forearm_axes = motor_axes(v, "haptic_map.forearm_motors");
   c.haptic.upper_arm_axes = motor_axes(v, "haptic_map.upper_arm_motors");
   const std::string& hold = v.string("haptic_map.hold");
-  if (hold == "peak_hold") c.hold = HapticHold::PeakHold;
-  else if (hold == "latest") c.hold = HapticHold::Latest;
-  else throw ConfigError("haptic_map.hold: expected peak_hold or latest, got '" + hold + "'");
+  if (hold == "peak_hold")
+    c.hold = HapticHold::PeakHold;
+  else if (hold == "latest")
+    c.hold = HapticHold::Latest;
+  else
+    throw ConfigError("haptic_map.hold: expected peak_hold or latest, got '" + hold + "'");
   // safety
   c.safety.protective.ee_force_N = positive(v, "safety.ee_force_limit");
   c.safety.protective.joint_torque_Nm = positive_list<6>(v, "safety.joint_torque_limit");
@@ -117,8 +130,8 @@ PipelineConfig read_pipeline_config(const config::Values& v) {
                       v.string("safety.ee_force_limit") + "), got '" + v.string("safety.soft_ee_force_limit") + "'");
   if ((c.safety.soft.joint_torque_Nm.array() > c.safety.protective.joint_torque_Nm.array()).any())
     throw ConfigError("safety.soft_joint_torque_limit: expected each at most safety.joint_torque_limit's (" +
-                      v.string("safety.joint_torque_limit") + "), got '" +
-                      v.string("safety.soft_joint_torque_limit") + "'");
+                      v.string("safety.joint_torque_limit") + "), got '" + v.string("safety.soft_joint_torque_limit") +
+                      "'");
   return c;
 }
 

@@ -1,7 +1,7 @@
 #include "study/fig10_trials.hpp"
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -101,7 +101,8 @@ std::string scene_of_trial(const fs::path& trial_dir) {
     if (kv.key() == "scene") scene = kv.value().get<std::string>();
   if (scene.empty() || fs::path(scene).is_absolute()) return scene;
   const fs::path config_dir = fs::path(j.value("config_file", std::string())).parent_path();
-  return fs::exists(config_dir / scene) ? (config_dir / scene).string() : (fs::path(loop::asset_dir()) / scene).string();
+  return fs::exists(config_dir / scene) ? (config_dir / scene).string()
+                                        : (fs::path(loop::asset_dir()) / scene).string();
 }
 
 void write_fig10_of_study(const std::string& dir, const std::vector<TrialRecord>& trials) {
@@ -116,9 +117,9 @@ void write_fig10_of_study(const std::string& dir, const std::vector<TrialRecord>
     }
     const auto& r = trials[static_cast<std::size_t>(i)];
     const fs::path trial_dir = fs::path(dir) / r.dir;
-    trial[k] = fig10_trial_from_log((trial_dir / "log.csv").string(),
-                                    std::string(envs[k]) + " " + r.target + ", subject " + std::to_string(r.subject) +
-                                        ", " + r.outcome);
+    trial[k] =
+        fig10_trial_from_log((trial_dir / "log.csv").string(), std::string(envs[k]) + " " + r.target + ", subject " +
+                                                                   std::to_string(r.subject) + ", " + r.outcome);
     try {
       const std::string scene = scene_of_trial(trial_dir);
       if (!scene.empty()) obstacles[k] = obstacles_of_scene(scene);

@@ -204,8 +204,7 @@ Outline outline(const FigObstacle& o, View v) {
   const auto& [x, y, z] = o.xyz;
   const auto& sz = o.size;
   if (o.shape == "sphere") return circle(x, v == View::top ? y : z, sz[0]);
-  if (o.shape == "cylinder")
-    return v == View::top ? circle(x, y, sz[0]) : rectangle(x, z, sz[0], sz[1] / 2, 0);
+  if (o.shape == "cylinder") return v == View::top ? circle(x, y, sz[0]) : rectangle(x, z, sz[0], sz[1] / 2, 0);
   if (v == View::top) return rectangle(x, y, sz[0] / 2, sz[1] / 2, o.yaw);
   const double hx = std::abs(std::cos(o.yaw)) * sz[0] / 2 + std::abs(std::sin(o.yaw)) * sz[1] / 2;
   return rectangle(x, z, hx, sz[2] / 2, 0);
@@ -300,12 +299,12 @@ void draw_trial(const Fig10Trial& t, View v) {
 // the page's height follows the scene's proportions.
 struct Fig10Layout {
   static constexpr PLINT kColumnWidth = 700;  // px of page per column
-  static constexpr double kColumn = 540;   // px across one panel, at most
-  static constexpr double kLegend = 120;   // px for the legend along the bottom edge
-  static constexpr double kBelow = 85;     // px under a panel: tick labels and the axis label
-  static constexpr double kAbove = 50;     // px over a panel: its title
+  static constexpr double kColumn = 540;      // px across one panel, at most
+  static constexpr double kLegend = 120;      // px for the legend along the bottom edge
+  static constexpr double kBelow = 85;        // px under a panel: tick labels and the axis label
+  static constexpr double kAbove = 50;        // px over a panel: its title
   PLINT width = 0;
-  double scale = 0;                        // px per metre
+  double scale = 0;  // px per metre
   PLINT height = 0;
 };
 
@@ -326,8 +325,7 @@ Fig10Layout fig10_layout(const Frame& f, std::size_t columns) {
 void draw_view_panel(const Fig10Trial& t, const std::vector<FigObstacle>& obstacles, View v, const Box2& world,
                      double left_px, double bottom_px, const Fig10Layout& l, const std::string& title) {
   const double w = (world.x1 - world.x0) * l.scale, h = (world.y1 - world.y0) * l.scale;
-  plvpor(left_px / l.width, (left_px + w) / l.width, bottom_px / l.height,
-         (bottom_px + h) / l.height);
+  plvpor(left_px / l.width, (left_px + w) / l.width, bottom_px / l.height, (bottom_px + h) / l.height);
   plwind(world.x0, world.x1, world.y0, world.y1);
   draw_obstacles(obstacles, v);
   draw_trial(t, v);
@@ -401,8 +399,9 @@ void write_fig9(const std::vector<TrialRecord>& trials, const std::string& dir) 
       const double x0 = 0.09 + 0.5 * static_cast<double>(i % 2), y0 = i < 2 ? 0.60 : 0.15;
       draw_bar_panel(panels[i], x0, x0 + 0.38, y0, y0 + 0.32);
     }
-    draw_caption("S/H: soft/hard obstacles; W/N: with/without haptic feedback. Bars: mean over subjects ± SD; "
-                 "dots: each subject's mean.");
+    draw_caption(
+        "S/H: soft/hard obstacles; W/N: with/without haptic feedback. Bars: mean over subjects ± SD; "
+        "dots: each subject's mean.");
   });
 }
 
@@ -417,20 +416,23 @@ void write_path_figure(const std::vector<PathColumn>& columns, const std::string
   for (const PathColumn& c : columns) check_shapes(*c.obstacles, file);
   const Frame frame = path_frame(columns);
   const Fig10Layout l = fig10_layout(frame, columns.size());
-  write_figure(dir, stem, l.width, l.height, [&] {
-    const double side_bottom = Fig10Layout::kLegend + Fig10Layout::kBelow;
-    const double top_bottom = side_bottom + (frame.side.y1 - frame.side.y0) * l.scale + Fig10Layout::kAbove +
-                              Fig10Layout::kBelow;
-    for (std::size_t col = 0; col < columns.size(); ++col) {
-      const PathColumn& c = columns[col];
-      const std::string label = c.label + (c.trial->title.empty() ? "" : plain_text(c.trial->title) + ": ");
-      const double left = 140 + static_cast<double>(col) * Fig10Layout::kColumnWidth;
-      draw_view_panel(*c.trial, *c.obstacles, View::top, frame.top, left, top_bottom, l, label + "top view (x–y)");
-      draw_view_panel(*c.trial, *c.obstacles, View::side, frame.side, left, side_bottom, l,
-                      label + "side view (x–z)");
-    }
-    draw_fig10_legend(l);
-  }, png);
+  write_figure(
+      dir, stem, l.width, l.height,
+      [&] {
+        const double side_bottom = Fig10Layout::kLegend + Fig10Layout::kBelow;
+        const double top_bottom =
+            side_bottom + (frame.side.y1 - frame.side.y0) * l.scale + Fig10Layout::kAbove + Fig10Layout::kBelow;
+        for (std::size_t col = 0; col < columns.size(); ++col) {
+          const PathColumn& c = columns[col];
+          const std::string label = c.label + (c.trial->title.empty() ? "" : plain_text(c.trial->title) + ": ");
+          const double left = 140 + static_cast<double>(col) * Fig10Layout::kColumnWidth;
+          draw_view_panel(*c.trial, *c.obstacles, View::top, frame.top, left, top_bottom, l, label + "top view (x–y)");
+          draw_view_panel(*c.trial, *c.obstacles, View::side, frame.side, left, side_bottom, l,
+                          label + "side view (x–z)");
+        }
+        draw_fig10_legend(l);
+      },
+      png);
 }
 
 }  // namespace haptel::study

@@ -226,8 +226,8 @@ SumsOfSquares sums_of_squares(const RmData& y, const Margins& m) {
     for (std::size_t i = 0; i < m.a; ++i)
       for (std::size_t j = 0; j < m.b; ++j) {
         const double v = y[k][i][j];
-        ss.abxs += sq(v - m.AB[i * m.b + j] - m.SA[k * m.a + i] - m.SB[k * m.b + j] + m.A[i] + m.B[j] + m.s[k] -
-                     m.grand);
+        ss.abxs +=
+            sq(v - m.AB[i * m.b + j] - m.SA[k * m.a + i] - m.SB[k * m.b + j] + m.A[i] + m.B[j] + m.s[k] - m.grand);
         ss.total += sq(v - m.grand);
       }
   }

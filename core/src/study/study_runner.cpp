@@ -1,16 +1,16 @@
 #include "study/study_runner.hpp"
 
-#include <nlohmann/json.hpp>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
+#include <fcntl.h>
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <cstdio>
-#include <fcntl.h>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -59,7 +59,8 @@ void draw_progress(std::size_t done, std::size_t total, double elapsed_s) {
   const int width = 30;
   const int filled = total ? static_cast<int>(width * done / total) : width;
   const double eta = done ? elapsed_s / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
-  std::fprintf(stderr, "\r[%s%s] %zu/%zu trials, %.0f s, ETA %.0f s ", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+  std::fprintf(stderr, "\r[%s%s] %zu/%zu trials, %.0f s, ETA %.0f s ",
+               std::string(static_cast<std::size_t>(filled), '#').c_str(),
                std::string(static_cast<std::size_t>(width - filled), ' ').c_str(), done, total, elapsed_s, eta);
   std::fflush(stderr);
 }
@@ -143,7 +144,8 @@ int run_study(const StudySpec& spec, const RunStudyOptions& o, std::ostream& out
   write_trials_csv((fs::path(o.out_dir) / "trials.csv").string(), records);
   const double wall = elapsed();
   const std::string shard = std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n);
-  write_study_json(o.out_dir, spec, design_fingerprint(spec, o.trial_sets), shard, o.jobs, mine.size(), design.size(), wall);
+  write_study_json(o.out_dir, spec, design_fingerprint(spec, o.trial_sets), shard, o.jobs, mine.size(), design.size(),
+                   wall);
   out << mine.size() << " trials in " << wall << " s wall (" << o.jobs << " jobs) on "
       << log::machine_text(log::this_machine()) << "\n";
   if (o.shard_n == 1) {

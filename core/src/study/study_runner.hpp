@@ -17,9 +17,9 @@ namespace haptel::study {
 struct RunStudyOptions {
   std::string out_dir;
   int jobs = 1;
-  int shard_k = 1, shard_n = 1;           // this shard of N (1-based)
-  std::vector<std::string> trial_sets;    // --set for every trial's `haptel run`
-  bool progress = false;                  // a progress bar on stderr
+  int shard_k = 1, shard_n = 1;         // this shard of N (1-based)
+  std::vector<std::string> trial_sets;  // --set for every trial's `haptel run`
+  bool progress = false;                // a progress bar on stderr
 };
 
 // Runs the study; returns the number of trials that ended in a fault (their rows say so).

@@ -64,14 +64,15 @@ StudySpec load_study(const std::string& path, const std::string& asset_dir) {
   if (!root.IsMap()) throw StudyError(path + ": expected a map of study keys");
   StudySpec s;
   s.file = path;
-  static const char* known[] = {"name", "description", "trial_config", "subjects", "repetitions", "seed",
-                                "duration_s", "feedback", "environments", "targets", "set"};
+  static const char* known[] = {"name",       "description", "trial_config", "subjects", "repetitions", "seed",
+                                "duration_s", "feedback",    "environments", "targets",  "set"};
   for (const auto& kv : root) {
     const auto key = kv.first.as<std::string>();
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
       fail(path, kv.first, "unknown key '" + key + "'");
   }
-  if (!root["trial_config"]) throw StudyError(path + ": trial_config: required (the trial config every trial starts from)");
+  if (!root["trial_config"])
+    throw StudyError(path + ": trial_config: required (the trial config every trial starts from)");
   s.name = root["name"].as<std::string>("study");
   s.description = root["description"].as<std::string>("");
   s.trial_config = resolve(path, root["trial_config"].as<std::string>(), asset_dir);
@@ -82,7 +83,8 @@ StudySpec load_study(const std::string& path, const std::string& asset_dir) {
   if (!(s.duration_s > 0 && s.duration_s <= 3600)) throw StudyError(path + ": duration_s: expected (0, 3600] s");
   if (root["feedback"]) s.feedback = string_list(path, root["feedback"], "feedback");
   for (const auto& f : s.feedback)
-    if (f != "W" && f != "N") fail(path, root["feedback"], "feedback: levels are W (with) and N (without), got '" + f + "'");
+    if (f != "W" && f != "N")
+      fail(path, root["feedback"], "feedback: levels are W (with) and N (without), got '" + f + "'");
   const YAML::Node envs = root["environments"];
   if (!envs || !envs.IsMap()) throw StudyError(path + ": environments: expected a map environment -> {target: scene}");
   s.environments.clear();
@@ -96,8 +98,10 @@ StudySpec load_study(const std::string& path, const std::string& asset_dir) {
       these.push_back(t.first.as<std::string>());
       s.scenes[name][these.back()] = t.second.as<std::string>();
     }
-    if (targets.empty()) targets = these;
-    else if (these != targets) fail(path, env.second, "environments." + name + ": every environment needs the same targets");
+    if (targets.empty())
+      targets = these;
+    else if (these != targets)
+      fail(path, env.second, "environments." + name + ": every environment needs the same targets");
   }
   s.targets = targets;
   if (const YAML::Node tg = root["targets"]) {
@@ -106,7 +110,8 @@ StudySpec load_study(const std::string& path, const std::string& asset_dir) {
       const auto name = t.first.as<std::string>();
       if (std::find(targets.begin(), targets.end(), name) == targets.end())
         fail(path, t.first, "targets: '" + name + "' is no target of the environments");
-      for (const auto& kv : t.second) s.target_sets[name].push_back(kv.first.as<std::string>() + "=" + kv.second.as<std::string>());
+      for (const auto& kv : t.second)
+        s.target_sets[name].push_back(kv.first.as<std::string>() + "=" + kv.second.as<std::string>());
     }
   }
   if (const YAML::Node set = root["set"])
@@ -119,11 +124,17 @@ void override_study(StudySpec& spec, const std::vector<std::string>& sets) {
     const auto eq = s.find('=');
     const std::string key = s.substr(0, eq), value = eq == std::string::npos ? "" : s.substr(eq + 1);
     try {
-      if (key == "subjects") spec.subjects = std::stoi(value);
-      else if (key == "repetitions") spec.repetitions = std::stoi(value);
-      else if (key == "seed") spec.seed = std::stoull(value);
-      else if (key == "duration_s") spec.duration_s = std::stod(value);
-      else throw StudyError("--set " + s + ": a study key is subjects, repetitions, seed or duration_s (trial keys: --trial-set)");
+      if (key == "subjects")
+        spec.subjects = std::stoi(value);
+      else if (key == "repetitions")
+        spec.repetitions = std::stoi(value);
+      else if (key == "seed")
+        spec.seed = std::stoull(value);
+      else if (key == "duration_s")
+        spec.duration_s = std::stod(value);
+      else
+        throw StudyError("--set " + s +
+                         ": a study key is subjects, repetitions, seed or duration_s (trial keys: --trial-set)");
     } catch (const std::logic_error&) {
       throw StudyError("--set " + s + ": expected a number");
     }
@@ -153,10 +164,13 @@ std::vector<PlannedTrial> expand_design(const StudySpec& spec, const std::vector
       PlannedTrial& t = mine[k];
       t.order = static_cast<int>(k) + 1;
       t.index = static_cast<int>(all.size());
-      t.seed = 1 + mix(spec.seed ^ mix(static_cast<uint64_t>(subject) << 20 | static_cast<uint64_t>(k))) % 2000000000ull;
+      t.seed =
+          1 + mix(spec.seed ^ mix(static_cast<uint64_t>(subject) << 20 | static_cast<uint64_t>(k))) % 2000000000ull;
       char dir[96];
       std::snprintf(dir, sizeof dir, "trials/s%02d/%03d_%s%s_%s_r%d", subject, t.order,
-                    t.environment == "soft" ? "S" : t.environment == "hard" ? "H" : t.environment.c_str(),
+                    t.environment == "soft"   ? "S"
+                    : t.environment == "hard" ? "H"
+                                              : t.environment.c_str(),
                     t.feedback.c_str(), t.target.c_str(), t.repetition);
       t.dir = dir;
       // The person is the same in every condition; only the armband frames' delivery differs with W/N.

@@ -16,7 +16,7 @@ struct StudyError : std::runtime_error {
 };
 
 struct StudySpec {
-  std::string file;          // as given
+  std::string file;  // as given
   std::string name, description;
   std::string trial_config;  // resolved path of the base trial config
   int subjects = 12;
@@ -28,7 +28,7 @@ struct StudySpec {
   std::vector<std::string> targets{"A", "B"};
   std::map<std::string, std::map<std::string, std::string>> scenes;  // environment -> target -> scene file
   std::map<std::string, std::vector<std::string>> target_sets;       // target -> key=value overrides
-  std::vector<std::string> sets;                                      // overrides of every trial
+  std::vector<std::string> sets;                                     // overrides of every trial
 };
 
 struct PlannedTrial {

@@ -32,16 +32,22 @@ Value fw_value(const TrialRecord& r) { return r.max_f_w_norm; }
 Value time_value(const TrialRecord& r) {
   return r.success && r.completion_time_s >= 0 ? Value(r.completion_time_s) : std::nullopt;
 }
-Value true_tau_value(const TrialRecord& r) { return r.true_max_tau_k_norm >= 0 ? Value(r.true_max_tau_k_norm) : std::nullopt; }
-Value true_fw_value(const TrialRecord& r) { return r.true_max_f_w_norm >= 0 ? Value(r.true_max_f_w_norm) : std::nullopt; }
+Value true_tau_value(const TrialRecord& r) {
+  return r.true_max_tau_k_norm >= 0 ? Value(r.true_max_tau_k_norm) : std::nullopt;
+}
+Value true_fw_value(const TrialRecord& r) {
+  return r.true_max_f_w_norm >= 0 ? Value(r.true_max_f_w_norm) : std::nullopt;
+}
 
 constexpr MetricDef kMetrics[] = {
     {"success", "success rate", "", true, success_value, "no trial"},
     {"max_tau_k_norm", "max ‖τ_k‖ (estimated)", "N·m", false, tau_value, "no trial"},
     {"max_f_w_norm", "max ‖f_w‖ (estimated)", "N", false, fw_value, "no trial"},
     {"completion_time_s", "completion time (successful trials)", "s", false, time_value, "no successful trial"},
-    {"true_max_tau_k_norm", "max ‖τ_k‖ (true contact forces)", "N·m", false, true_tau_value, "true force unknown in every trial"},
-    {"true_max_f_w_norm", "max ‖f_w‖ (true contact forces)", "N", false, true_fw_value, "true force unknown in every trial"},
+    {"true_max_tau_k_norm", "max ‖τ_k‖ (true contact forces)", "N·m", false, true_tau_value,
+     "true force unknown in every trial"},
+    {"true_max_f_w_norm", "max ‖f_w‖ (true contact forces)", "N", false, true_fw_value,
+     "true force unknown in every trial"},
 };
 constexpr std::size_t kFirstTrueMetric = 4;
 
@@ -72,8 +78,10 @@ std::string join(const std::vector<std::string>& parts, const char* sep) {
 std::string missing_conditions(const SubjectAcc& cells, const MetricDef& def) {
   std::vector<std::string> none, no_value;
   for (std::size_t k = 0; k < 4; ++k) {
-    if (cells[k].trials == 0) none.push_back(kConditionLabels[k]);
-    else if (cells[k].values == 0) no_value.push_back(kConditionLabels[k]);
+    if (cells[k].trials == 0)
+      none.push_back(kConditionLabels[k]);
+    else if (cells[k].values == 0)
+      no_value.push_back(kConditionLabels[k]);
   }
   std::vector<std::string> reasons;
   if (!none.empty()) reasons.push_back("no trial in " + join(none, ", "));
@@ -93,7 +101,8 @@ void fill_cells(MetricSummary& m, const std::array<std::vector<double>, 4>& raw,
     m.cells[k] = {kConditionLabels[k], raw[k].size(), mean(raw[k]), sample_sd(raw[k]), shapiro_wilk(tested[k])};
 }
 
-MetricSummary summarise(const std::vector<TrialRecord>& records, const std::vector<int>& condition, const MetricDef& def) {
+MetricSummary summarise(const std::vector<TrialRecord>& records, const std::vector<int>& condition,
+                        const MetricDef& def) {
   std::map<int, SubjectAcc> acc;
   std::vector<double> all;
   for (std::size_t i = 0; i < records.size(); ++i) {
@@ -130,8 +139,10 @@ MetricSummary summarise(const std::vector<TrialRecord>& records, const std::vect
     }
   }
   fill_cells(m, raw, tested);
-  if (y.size() >= 2) m.anova = rm_anova_2way(y);
-  else m.anova_note = "fewer than 2 subjects with a value in all four conditions";
+  if (y.size() >= 2)
+    m.anova = rm_anova_2way(y);
+  else
+    m.anova_note = "fewer than 2 subjects with a value in all four conditions";
   return m;
 }
 
@@ -194,7 +205,7 @@ constexpr PaperMetric kPaper[] = {
 };
 constexpr std::array<const char*, 3> kEffectNames = {"feedback", "environment", "interaction"};
 constexpr std::array<const char*, 3> kEffectTitles = {"feedback (W vs N)", "environment (soft vs hard)",
-                                                     "feedback × environment"};
+                                                      "feedback × environment"};
 
 const PaperMetric* paper_metric(const std::string& name) {
   for (const auto& p : kPaper)
@@ -217,13 +228,21 @@ const AnovaEffect& effect(const RmAnova2& a, std::size_t k) { return k == 0 ? a.
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json effect_json(const AnovaEffect& e) {
-  return {{"ss", num(e.ss)}, {"ss_error", num(e.ss_error)}, {"df1", e.df1},   {"df2", e.df2},
-          {"F", num(e.F)},   {"p", num(e.p)},               {"partial_eta2", num(e.partial_eta2)},
-          {"F_infinite", std::isinf(e.F)}, {"note", e.note}};
+  return {{"ss", num(e.ss)},
+          {"ss_error", num(e.ss_error)},
+          {"df1", e.df1},
+          {"df2", e.df2},
+          {"F", num(e.F)},
+          {"p", num(e.p)},
+          {"partial_eta2", num(e.partial_eta2)},
+          {"F_infinite", std::isinf(e.F)},
+          {"note", e.note}};
 }
 
 json cell_json(const CellSummary& c) {
-  return {{"n_subjects", c.n_subjects}, {"mean", num(c.mean)}, {"sd", num(c.sd)},
+  return {{"n_subjects", c.n_subjects},
+          {"mean", num(c.mean)},
+          {"sd", num(c.sd)},
           {"shapiro_wilk", {{"W", num(c.normality.W)}, {"p", num(c.normality.p)}, {"note", c.normality.reason}}}};
 }
 
@@ -235,8 +254,12 @@ json paper_json(const std::string& name) {
     const PaperEffect& e = p->effects[k];
     json ej = {{"p_printed", e.p}, {"F", nullptr}};
     if (e.F >= 0)
-      ej = {{"p_printed", e.p}, {"F", e.F}, {"df1", kPaperDf1}, {"df2", kPaperDf2},
-            {"p_from_F", f_survival(e.F, kPaperDf1, kPaperDf2)}, {"consistent", paper_p_consistent(e)}};
+      ej = {{"p_printed", e.p},
+            {"F", e.F},
+            {"df1", kPaperDf1},
+            {"df2", kPaperDf2},
+            {"p_from_F", f_survival(e.F, kPaperDf1, kPaperDf2)},
+            {"consistent", paper_p_consistent(e)}};
     j[kEffectNames[k]] = ej;
   }
   if (name == "completion_time_s") j["over_trials"] = {{"mean", kPaperTimeMean}, {"sd", kPaperTimeSd}};
@@ -244,8 +267,12 @@ json paper_json(const std::string& name) {
 }
 
 json metric_json(const MetricSummary& m) {
-  json j = {{"title", m.title}, {"unit", m.unit}, {"transform", m.arcsine ? "arcsine_sqrt" : "none"},
-            {"n_trials", m.n_trials}, {"n_subjects", m.subjects.size()}, {"subjects", m.subjects}};
+  json j = {{"title", m.title},
+            {"unit", m.unit},
+            {"transform", m.arcsine ? "arcsine_sqrt" : "none"},
+            {"n_trials", m.n_trials},
+            {"n_subjects", m.subjects.size()},
+            {"subjects", m.subjects}};
   json ex = json::array();
   for (const auto& e : m.excluded) ex.push_back({{"subject", e.subject}, {"reason", e.reason}});
   j["excluded"] = ex;
@@ -264,13 +291,14 @@ json metric_json(const MetricSummary& m) {
 }  // namespace
 
 std::string stats_json(const StudyStats& stats) {
-  json j = {{"n_trials", stats.n_trials},
-            {"n_subjects", stats.n_subjects},
-            {"factors", {{"A", "feedback: W, N"}, {"B", "environment: soft, hard"}}},
-            {"success_rate_W", num(stats.success_rate_W)},
-            {"success_rate_N", num(stats.success_rate_N)},
-            {"success_change_percent", stats.success_change_percent ? json(*stats.success_change_percent) : json(nullptr)},
-            {"paper", {{"success_change_percent", kPaperChangePercent}, {"n_subjects", 12}}}};
+  json j = {
+      {"n_trials", stats.n_trials},
+      {"n_subjects", stats.n_subjects},
+      {"factors", {{"A", "feedback: W, N"}, {"B", "environment: soft, hard"}}},
+      {"success_rate_W", num(stats.success_rate_W)},
+      {"success_rate_N", num(stats.success_rate_N)},
+      {"success_change_percent", stats.success_change_percent ? json(*stats.success_change_percent) : json(nullptr)},
+      {"paper", {{"success_change_percent", kPaperChangePercent}, {"n_subjects", 12}}}};
   j["metrics"] = json::object();
   for (const auto& m : stats.metrics) j["metrics"][m.name] = metric_json(m);
   return j.dump(2) + "\n";
@@ -342,13 +370,18 @@ std::string effects_table(const MetricSummary& m) {
 std::string normality_line(const MetricSummary& m) {
   std::vector<std::string> low, untested;
   for (const auto& c : m.cells) {
-    if (!c.normality.ok()) untested.push_back(c.label);
-    else if (c.normality.p < 0.05) low.push_back(c.label);
+    if (!c.normality.ok())
+      untested.push_back(c.label);
+    else if (c.normality.p < 0.05)
+      low.push_back(c.label);
   }
   std::string s;
-  if (untested.size() == m.cells.size()) s = "no condition could be tested";
-  else if (low.empty()) s = untested.empty() ? "p ≥ 0.05 in every condition" : "p ≥ 0.05 in every tested condition";
-  else s = "p < 0.05 in " + join(low, ", ");
+  if (untested.size() == m.cells.size())
+    s = "no condition could be tested";
+  else if (low.empty())
+    s = untested.empty() ? "p ≥ 0.05 in every condition" : "p ≥ 0.05 in every tested condition";
+  else
+    s = "p < 0.05 in " + join(low, ", ");
   if (!untested.empty() && untested.size() < m.cells.size()) s += "; not tested in " + join(untested, ", ");
   return "Shapiro–Wilk: " + s + " (the paper: all data passed).\n";
 }
@@ -367,13 +400,15 @@ std::string metric_header(const MetricSummary& m) {
 
 std::string metric_section(const MetricSummary& m) {
   std::string s = metric_header(m) + cells_table(m) + "\n" + normality_line(m) + "\n";
-  if (m.anova) s += effects_table(m) + "\n";
-  else s += "No ANOVA: " + m.anova_note + ".\n\n";
+  if (m.anova)
+    s += effects_table(m) + "\n";
+  else
+    s += "No ANOVA: " + m.anova_note + ".\n\n";
   if (!paper_metric(m.name)) s += "The paper reports only the estimated metric.\n\n";
   if (m.name == "completion_time_s")
-    s += "Over the trials themselves: " + fmt(m.trials_mean, 2) + " ± " + fmt(m.trials_sd, 2) + " s (n = " +
-         std::to_string(m.trials_n) + "); the paper: " + fmt(kPaperTimeMean, 2) + " ± " + fmt(kPaperTimeSd, 2) +
-         " s (mean ± SD), no significant effect.\n\n";
+    s += "Over the trials themselves: " + fmt(m.trials_mean, 2) + " ± " + fmt(m.trials_sd, 2) +
+         " s (n = " + std::to_string(m.trials_n) + "); the paper: " + fmt(kPaperTimeMean, 2) + " ± " +
+         fmt(kPaperTimeSd, 2) + " s (mean ± SD), no significant effect.\n\n";
   return s;
 }
 
@@ -383,11 +418,12 @@ std::string summary_header(const StudyStats& stats) {
        " subjects. Per metric, each subject's trials in a condition are averaged first (the two targets "
        "pooled), then a two-way repeated-measures ANOVA with feedback (W: with haptic feedback, N: none) and "
        "environment (S: soft, H: hard) as within-subject factors, as in the paper (Sec. IV, 12 subjects: "
-       "F(1, 11)). Conditions: " + join({"SW", "SN", "HW", "HN"}, ", ") + ".\n\n";
+       "F(1, 11)). Conditions: " +
+       join({"SW", "SN", "HW", "HN"}, ", ") + ".\n\n";
   s += "Success rate W " + fmt(stats.success_rate_W, 3) + ", N " + fmt(stats.success_rate_N, 3) + ": change W vs N " +
-       (stats.success_change_percent ? (*stats.success_change_percent >= 0 ? "+" : "") +
-                                           fmt(*stats.success_change_percent, 1) + " %"
-                                     : std::string("undefined (N's rate is 0)")) +
+       (stats.success_change_percent
+            ? (*stats.success_change_percent >= 0 ? "+" : "") + fmt(*stats.success_change_percent, 1) + " %"
+            : std::string("undefined (N's rate is 0)")) +
        " (the paper: +" + fmt(kPaperChangePercent, 0) + " %).\n\n";
   return s;
 }

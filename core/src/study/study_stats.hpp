@@ -35,12 +35,12 @@ struct CellSummary {
 };
 
 struct MetricSummary {
-  std::string name;   // "success", "max_tau_k_norm", "max_f_w_norm", "completion_time_s", "true_..."
-  std::string title;  // for people: "success rate", "max ‖τ_k‖ (estimated)", ...
-  std::string unit;   // SI: "N·m", "N", "s"; "" for the success rate
-  bool arcsine = false;          // the ANOVA and Shapiro–Wilk ran on asin(sqrt(rate))
-  std::size_t n_trials = 0;      // trials that entered the ANOVA (of the included subjects)
-  std::vector<int> subjects;     // the subjects in the ANOVA, ascending
+  std::string name;           // "success", "max_tau_k_norm", "max_f_w_norm", "completion_time_s", "true_..."
+  std::string title;          // for people: "success rate", "max ‖τ_k‖ (estimated)", ...
+  std::string unit;           // SI: "N·m", "N", "s"; "" for the success rate
+  bool arcsine = false;       // the ANOVA and Shapiro–Wilk ran on asin(sqrt(rate))
+  std::size_t n_trials = 0;   // trials that entered the ANOVA (of the included subjects)
+  std::vector<int> subjects;  // the subjects in the ANOVA, ascending
   std::vector<Exclusion> excluded;
   std::array<CellSummary, 4> cells;  // in kConditionLabels order
   // Over the trials themselves rather than subject means (excluded subjects' trials too): the paper's

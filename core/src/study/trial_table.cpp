@@ -12,10 +12,24 @@ namespace haptel::study {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& trial_columns() {
-  static const std::vector<std::string> columns = {
-      "subject", "order", "feedback", "environment", "target", "repetition", "seed", "outcome", "success",
-      "stop_cause", "completion_time_s", "max_tau_k_norm", "max_f_w_norm", "true_max_tau_k_norm",
-      "true_max_f_w_norm", "gt_arm_contacts", "gt_hand_contacts", "dir"};
+  static const std::vector<std::string> columns = {"subject",
+                                                   "order",
+                                                   "feedback",
+                                                   "environment",
+                                                   "target",
+                                                   "repetition",
+                                                   "seed",
+                                                   "outcome",
+                                                   "success",
+                                                   "stop_cause",
+                                                   "completion_time_s",
+                                                   "max_tau_k_norm",
+                                                   "max_f_w_norm",
+                                                   "true_max_tau_k_norm",
+                                                   "true_max_f_w_norm",
+                                                   "gt_arm_contacts",
+                                                   "gt_hand_contacts",
+                                                   "dir"};
   return columns;
 }
 
@@ -38,9 +52,12 @@ std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> cells(1);
   bool in_quotes = false;
   for (char c : line) {
-    if (c == '"') in_quotes = !in_quotes;
-    else if (c == ',' && !in_quotes) cells.emplace_back();
-    else cells.back() += c;
+    if (c == '"')
+      in_quotes = !in_quotes;
+    else if (c == ',' && !in_quotes)
+      cells.emplace_back();
+    else
+      cells.back() += c;
   }
   return cells;
 }
@@ -64,7 +81,8 @@ void count_onsets(const std::string& log_path, int& arm, int& hand) {
   while (std::getline(in, line)) {
     const auto cells = split_csv(line);
     if (static_cast<int>(cells.size()) <= std::max(arm_col, hand_col)) break;  // a torn last row
-    const bool a = cells[static_cast<std::size_t>(arm_col)] == "1", h = cells[static_cast<std::size_t>(hand_col)] == "1";
+    const bool a = cells[static_cast<std::size_t>(arm_col)] == "1",
+               h = cells[static_cast<std::size_t>(hand_col)] == "1";
     arm += a && !arm_on;
     hand += h && !hand_on;
     arm_on = a;
@@ -82,10 +100,10 @@ void write_trials_csv(const std::string& path, const std::vector<TrialRecord>& t
   out << "\n";
   for (const auto& r : trials)
     out << r.subject << "," << r.order << "," << r.feedback << "," << r.environment << "," << r.target << ","
-        << r.repetition << "," << r.seed << "," << r.outcome << "," << (r.success ? 1 : 0) << "," << quoted(r.stop_cause)
-        << "," << number(r.completion_time_s) << "," << number(r.max_tau_k_norm) << "," << number(r.max_f_w_norm) << ","
-        << number(r.true_max_tau_k_norm) << "," << number(r.true_max_f_w_norm) << "," << r.gt_arm_contacts << ","
-        << r.gt_hand_contacts << "," << r.dir << "\n";
+        << r.repetition << "," << r.seed << "," << r.outcome << "," << (r.success ? 1 : 0) << ","
+        << quoted(r.stop_cause) << "," << number(r.completion_time_s) << "," << number(r.max_tau_k_norm) << ","
+        << number(r.max_f_w_norm) << "," << number(r.true_max_tau_k_norm) << "," << number(r.true_max_f_w_norm) << ","
+        << r.gt_arm_contacts << "," << r.gt_hand_contacts << "," << r.dir << "\n";
   if (!out.flush()) throw StudyError(path + ": write failed");
 }
 
@@ -94,7 +112,8 @@ std::vector<TrialRecord> read_trials_csv(const std::string& path) {
   if (!in) throw StudyError(path + ": cannot read");
   std::string line;
   if (!std::getline(in, line) || split_csv(line) != trial_columns())
-    throw StudyError(path + ":1: expected the trials.csv header (" + std::to_string(trial_columns().size()) + " columns)");
+    throw StudyError(path + ":1: expected the trials.csv header (" + std::to_string(trial_columns().size()) +
+                     " columns)");
   std::vector<TrialRecord> out;
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
@@ -146,7 +165,8 @@ TrialRecord planned_record(const PlannedTrial& t) {
 TrialRecord record_of(const std::string& study_dir, const PlannedTrial& t) {
   const fs::path dir = fs::path(study_dir) / t.dir;
   std::ifstream in(dir / "summary.json");
-  if (!in) throw StudyError((dir / "summary.json").string() + ": missing (the trial did not finish; see run.log beside it)");
+  if (!in)
+    throw StudyError((dir / "summary.json").string() + ": missing (the trial did not finish; see run.log beside it)");
   nlohmann::json s;
   try {
     s = nlohmann::json::parse(in);

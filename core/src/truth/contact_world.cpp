@@ -25,10 +25,14 @@ namespace {
 
 std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const Primitive& p) {
   switch (p.kind) {
-    case Primitive::Box: return std::make_shared<fcl::Boxd>(p.size.x(), p.size.y(), p.size.z());
-    case Primitive::Cylinder: return std::make_shared<fcl::Cylinderd>(p.size.x(), p.size.y());
-    case Primitive::Sphere: return std::make_shared<fcl::Sphered>(p.size.x());
-    case Primitive::Capsule: return std::make_shared<fcl::Capsuled>(p.size.x(), p.size.y());
+    case Primitive::Box:
+      return std::make_shared<fcl::Boxd>(p.size.x(), p.size.y(), p.size.z());
+    case Primitive::Cylinder:
+      return std::make_shared<fcl::Cylinderd>(p.size.x(), p.size.y());
+    case Primitive::Sphere:
+      return std::make_shared<fcl::Sphered>(p.size.x());
+    case Primitive::Capsule:
+      return std::make_shared<fcl::Capsuled>(p.size.x(), p.size.y());
   }
   throw TruthError("unknown primitive kind");
 }
@@ -66,7 +70,9 @@ Eigen::Vector3d deepest_point(const Primitive& p, const Eigen::Isometry3d& T_B_G
       }
       break;
     }
-    case Primitive::Sphere: x = p.size.x() * n; break;
+    case Primitive::Sphere:
+      x = p.size.x() * n;
+      break;
   }
   return T_B_G * x;
 }
@@ -74,10 +80,14 @@ Eigen::Vector3d deepest_point(const Primitive& p, const Eigen::Isometry3d& T_B_G
 // Radius of the smallest sphere about the primitive's origin that holds it (FCL centres its shapes).
 double bounding_radius(const Primitive& p) {
   switch (p.kind) {
-    case Primitive::Box: return 0.5 * p.size.norm();
-    case Primitive::Cylinder: return std::hypot(p.size.x(), 0.5 * p.size.y());
-    case Primitive::Sphere: return p.size.x();
-    case Primitive::Capsule: return p.size.x() + 0.5 * p.size.y();
+    case Primitive::Box:
+      return 0.5 * p.size.norm();
+    case Primitive::Cylinder:
+      return std::hypot(p.size.x(), 0.5 * p.size.y());
+    case Primitive::Sphere:
+      return p.size.x();
+    case Primitive::Capsule:
+      return p.size.x() + 0.5 * p.size.y();
   }
   return 0.0;
 }
@@ -99,8 +109,8 @@ struct ContactWorld::Impl {
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> robot_geometry;
   std::vector<double> robot_radius, scene_radius;  // bounding spheres about the shapes' origins
   std::vector<std::vector<int>> link_shapes;       // [link] -> robot shape indices
-  std::vector<Candidate> candidates;                // capacity: the most pairs a link has (no allocation per query)
-  std::vector<char> pair_ignored;  // [link * n_objects + object]
+  std::vector<Candidate> candidates;               // capacity: the most pairs a link has (no allocation per query)
+  std::vector<char> pair_ignored;                  // [link * n_objects + object]
   std::vector<char> link_ignored;
   // Narrowphase, two cases:
   //  - apart: distance with nearest points by FCL's own GJK (GST_INDEP), tolerance well below the default
@@ -147,7 +157,8 @@ struct ContactWorld::Impl {
     const auto& a = *robot_objects[static_cast<std::size_t>(shape)];
     const auto& b = *scene_objects[static_cast<std::size_t>(object)];
     const double aabb = a.getAABB().distance(b.getAABB());
-    const double sphere = (a.getTranslation() - b.getTranslation()).norm() - robot_radius[static_cast<std::size_t>(shape)] -
+    const double sphere = (a.getTranslation() - b.getTranslation()).norm() -
+                          robot_radius[static_cast<std::size_t>(shape)] -
                           scene_radius[static_cast<std::size_t>(object)];
     return std::max(aabb, sphere);
   }
@@ -163,9 +174,10 @@ struct ContactWorld::Impl {
     ContactPoint cp;
     double d = res.min_distance;
     if (d > 0.0) {
-      cp.p_B = res.nearest_points[0];  // on o1 = the link (FCL 0.7: world frame)
+      cp.p_B = res.nearest_points[0];                              // on o1 = the link (FCL 0.7: world frame)
       const Eigen::Vector3d gap = cp.p_B - res.nearest_points[1];  // object -> link
-      cp.n_B = gap.norm() > 1e-9 ? Eigen::Vector3d(gap.normalized()) : fallback_normal(*link_obj, res.nearest_points[1]);
+      cp.n_B =
+          gap.norm() > 1e-9 ? Eigen::Vector3d(gap.normalized()) : fallback_normal(*link_obj, res.nearest_points[1]);
     } else {
       // Overlapping (the unsigned query reports no distance then). FCL's contact: depth, normal from o1
       // (the link) to o2 (the object), point midway between the two surfaces.
@@ -300,11 +312,12 @@ void ContactWorld::query_exhaustive(const std::vector<Eigen::Isometry3d>& T_B_L,
   query_impl(T_B_L, out, true);
 }
 
-void ContactWorld::query_impl(const std::vector<Eigen::Isometry3d>& T_B_L, std::vector<LinkContacts>& out, bool exhaustive) {
+void ContactWorld::query_impl(const std::vector<Eigen::Isometry3d>& T_B_L, std::vector<LinkContacts>& out,
+                              bool exhaustive) {
   Impl& w = *impl_;
   if (static_cast<int>(T_B_L.size()) < w.n_links)
-    throw TruthError("ground truth: " + std::to_string(T_B_L.size()) + " link poses for " +
-                     std::to_string(w.n_links) + " links");
+    throw TruthError("ground truth: " + std::to_string(T_B_L.size()) + " link poses for " + std::to_string(w.n_links) +
+                     " links");
   out.resize(static_cast<std::size_t>(w.n_links));
   const double cutoff = w.options.distance_cutoff, eps = w.options.epsilon;
   const int n_objects = static_cast<int>(w.scene.size());
@@ -343,8 +356,7 @@ double ContactWorld::self_distance(const std::vector<Eigen::Isometry3d>& T_B_L, 
   std::vector<fcl::CollisionObjectd> placed;
   placed.reserve(w.robot.size());
   for (std::size_t i = 0; i < w.robot.size(); ++i) {
-    placed.emplace_back(w.robot_geometry[i],
-                        T_B_L.at(static_cast<std::size_t>(w.robot[i].link)) * w.robot[i].T_L_G);
+    placed.emplace_back(w.robot_geometry[i], T_B_L.at(static_cast<std::size_t>(w.robot[i].link)) * w.robot[i].T_L_G);
     placed.back().computeAABB();
   }
   // Unsigned, FCL's own GJK: overlapping pairs report <= 0, which is all a planner needs (and it avoids

@@ -47,15 +47,14 @@ struct LinkContacts {
 };
 
 struct WorldOptions {
-  double epsilon = 0.001;          // m: closer than this counts as contact
-  double distance_cutoff = 0.1;    // m: distances beyond this are reported as the cutoff itself
+  double epsilon = 0.001;        // m: closer than this counts as contact
+  double distance_cutoff = 0.1;  // m: distances beyond this are reported as the cutoff itself
 };
 
 class ContactWorld {
  public:
   // `n_links` = number of robot links (RobotShape::link < n_links). Throws TruthError for a bad option.
-  ContactWorld(std::vector<RobotShape> robot, std::vector<SceneShape> scene, int n_links,
-               const WorldOptions& options);
+  ContactWorld(std::vector<RobotShape> robot, std::vector<SceneShape> scene, int n_links, const WorldOptions& options);
   ~ContactWorld();
   ContactWorld(const ContactWorld&) = delete;
   ContactWorld& operator=(const ContactWorld&) = delete;

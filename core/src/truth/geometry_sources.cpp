@@ -26,11 +26,15 @@ std::vector<SceneShape> scene_shapes_from_file(const std::string& scene_path, st
     s.name = o.name;
     s.T_B_O = o.T_B_O;
     switch (o.shape) {
-      case scene::Shape::Box: s.primitive = {Primitive::Box, o.size}; break;
+      case scene::Shape::Box:
+        s.primitive = {Primitive::Box, o.size};
+        break;
       case scene::Shape::Cylinder:
         s.primitive = {Primitive::Cylinder, Eigen::Vector3d(o.size.x(), o.size.y(), 0.0)};
         break;
-      case scene::Shape::Sphere: s.primitive = {Primitive::Sphere, Eigen::Vector3d(o.size.x(), 0.0, 0.0)}; break;
+      case scene::Shape::Sphere:
+        s.primitive = {Primitive::Sphere, Eigen::Vector3d(o.size.x(), 0.0, 0.0)};
+        break;
     }
     return s;
   };

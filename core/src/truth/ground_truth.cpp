@@ -26,8 +26,8 @@ std::string join(const std::vector<std::string>& xs) {
 
 }  // namespace
 
-GroundTruth::GroundTruth(const model::RobotModel& model, const std::string& urdf_path,
-                         const std::string& scene_path, const config::Values& values)
+GroundTruth::GroundTruth(const model::RobotModel& model, const std::string& urdf_path, const std::string& scene_path,
+                         const config::Values& values)
     : model_(model), config_(read_truth_config(values)) {
   names_ = model_.link_names();
   world_ = std::make_unique<ContactWorld>(robot_shapes_from_urdf(urdf_path, names_),
@@ -64,7 +64,8 @@ void GroundTruth::setup() {
   for (const auto& name : config_.ignore_links) {
     const int link = link_index(name);
     if (link < 0)
-      throw ConfigError("truth.ignore_links: expected links of the robot's chain (" + join(names_) + "), got '" + name + "'");
+      throw ConfigError("truth.ignore_links: expected links of the robot's chain (" + join(names_) + "), got '" + name +
+                        "'");
     channels_[static_cast<std::size_t>(link)] = Channel::None;
     world_->ignore(link, -1);
   }

@@ -53,12 +53,12 @@ config::Values default_truth_values();
 
 // The cycle's ground truth, summed over links and channels.
 struct TruthSample {
-  bool arm = false;   // an arm link is in contact (geometry or a true contact force)
-  bool hand = false;  // the hand side is in contact
+  bool arm = false;                                    // an arm link is in contact (geometry or a true contact force)
+  bool hand = false;                                   // the hand side is in contact
   bool geometric_arm = false, geometric_hand = false;  // the same from FCL alone
   bool sim_arm = false, sim_hand = false;              // the same from the simulation's true contacts alone
-  int link = 0;       // most distal link in contact (RobotModel::link_names() index), 0 none
-  int arm_link = 0;   // most distal ARM link in contact, 0 none (scores isolation)
+  int link = 0;      // most distal link in contact (RobotModel::link_names() index), 0 none
+  int arm_link = 0;  // most distal ARM link in contact, 0 none (scores isolation)
   Eigen::Vector3d p_B = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // main contact
   Eigen::Vector3d n_B = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // its normal
   // Simulation only (NaN / zero when the forces are unknown): resultant true force per channel, N, in B,
@@ -67,7 +67,7 @@ struct TruthSample {
   Eigen::Vector3d f_arm_B = Eigen::Vector3d::Zero(), f_hand_B = Eigen::Vector3d::Zero();
   Eigen::Vector3d n_arm_B = Eigen::Vector3d::Zero(), n_hand_B = Eigen::Vector3d::Zero();
   double f_total_N = std::numeric_limits<double>::quiet_NaN();  // |resultant of every true force|
-  int unmapped_contacts = 0;  // true contacts on a link the model does not know
+  int unmapped_contacts = 0;                                    // true contacts on a link the model does not know
   double min_distance = 0.0;  // m, signed, over every link not ignored (saturates at the cutoff)
 };
 

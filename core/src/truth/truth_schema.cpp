@@ -9,15 +9,22 @@ namespace haptel::truth {
 namespace {
 
 constexpr config::SchemaEntry kTruthSchema[] = {
-    {"truth.enabled", HAPTEL_PARAM_BOOL, "", "true", "compute the FCL ground truth each cycle and log the gt_* columns"},
-    {"truth.epsilon", HAPTEL_PARAM_NUMBER, "m", "0.001", "a link closer than this to an object is in contact (penetration always is)"},
-    {"truth.distance_cutoff", HAPTEL_PARAM_NUMBER, "m", "0.1", "distances beyond this are not computed; gt_dist saturates here"},
+    {"truth.enabled", HAPTEL_PARAM_BOOL, "", "true",
+     "compute the FCL ground truth each cycle and log the gt_* columns"},
+    {"truth.epsilon", HAPTEL_PARAM_NUMBER, "m", "0.001",
+     "a link closer than this to an object is in contact (penetration always is)"},
+    {"truth.distance_cutoff", HAPTEL_PARAM_NUMBER, "m", "0.1",
+     "distances beyond this are not computed; gt_dist saturates here"},
     {"truth.hand_from_link", HAPTEL_PARAM_STRING, "", "hand",
-     "this link and every link distal to it are the hand channel (forearm armband), the others the arm channel. Paper: what is "
-     "distal to the F/T sensor, i.e. what loads its measuring face; the sensor's own housing (ft_sensor) is on the robot side"},
-    {"truth.ignore_links", HAPTEL_PARAM_STRING, "", "base_link", "comma-separated links that are never a contact (the fixed base)"},
+     "this link and every link distal to it are the hand channel (forearm armband), the others the arm channel. Paper: "
+     "what is "
+     "distal to the F/T sensor, i.e. what loads its measuring face; the sensor's own housing (ft_sensor) is on the "
+     "robot side"},
+    {"truth.ignore_links", HAPTEL_PARAM_STRING, "", "base_link",
+     "comma-separated links that are never a contact (the fixed base)"},
     {"truth.ignore_pairs", HAPTEL_PARAM_STRING, "", "shoulder_link:table",
-     "comma-separated link:object pairs that are never a contact (the shoulder housing rests at the table top by design)"},
+     "comma-separated link:object pairs that are never a contact (the shoulder housing rests at the table top by "
+     "design)"},
 };
 
 std::vector<std::string> split(const std::string& text, char sep) {

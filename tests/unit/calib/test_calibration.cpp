@@ -175,7 +175,8 @@ TEST(CalibrationFile, RoundTripsAndNamesTheLineOfABadKey) {
     (void)calibration_overrides_from_file(bad);
     FAIL() << "expected a CalibrationError";
   } catch (const CalibrationError& e) {
-    EXPECT_NE(std::string(e.what()).find(bad + ":3: estimation.observer_gain: unknown key"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(bad + ":3: estimation.observer_gain: unknown key"), std::string::npos)
+        << e.what();
   }
   std::ofstream(bad) << "estimation:\n  k_tau: [1, 2, 3]\n";
   EXPECT_THROW((void)calibration_overrides_from_file(bad), CalibrationError);
@@ -189,7 +190,8 @@ TEST(CalibrationClearance, PlannedMotionIsCheckedAgainstTheSceneAndTheOffenderNa
   const auto table = haptel::truth::scene_shapes_from_file("");  // the default scene: the table alone
   const Excitation motion(ExcitationSettings{}, ExcitationSettings{}.home);
   {
-    haptel::truth::GroundTruth truth(model, robot, table, haptel::truth::read_truth_config(haptel::truth::default_truth_values()));
+    haptel::truth::GroundTruth truth(model, robot, table,
+                                     haptel::truth::read_truth_config(haptel::truth::default_truth_values()));
     const Clearance c = planned_clearance(truth, motion, 0.02);
     // The upright upper arm stands 2.9 cm above its table; everything else is further away.
     EXPECT_GT(c.distance_m, 0.02);
@@ -204,7 +206,8 @@ TEST(CalibrationClearance, PlannedMotionIsCheckedAgainstTheSceneAndTheOffenderNa
   box.primitive.size = Eigen::Vector3d(0.1, 0.1, 0.1);
   box.T_B_O.translation() = model.pose(Frame::Tip, ExcitationSettings{}.home).translation();
   scene.push_back(box);
-  haptel::truth::GroundTruth truth(model, robot, scene, haptel::truth::read_truth_config(haptel::truth::default_truth_values()));
+  haptel::truth::GroundTruth truth(model, robot, scene,
+                                   haptel::truth::read_truth_config(haptel::truth::default_truth_values()));
   const Clearance c = planned_clearance(truth, motion, 0.02);
   EXPECT_LT(c.distance_m, 0.0);
   EXPECT_EQ(c.object, "box_in_the_way");

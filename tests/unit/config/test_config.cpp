@@ -115,7 +115,8 @@ TEST_F(ConfigFiles, WrongTypeSaysWhatWasExpected) {
 }
 
 TEST_F(ConfigFiles, MissingSectionsAndPluginKey) {
-  EXPECT_EQ(error_of("input: {plugin: x}\n"), file() + ": backend: missing required section (e.g. backend: {plugin: bullet})");
+  EXPECT_EQ(error_of("input: {plugin: x}\n"),
+            file() + ": backend: missing required section (e.g. backend: {plugin: bullet})");
   EXPECT_EQ(error_of("backend: {period_s: 1}\ninput: {plugin: x}\n"),
             file() + ":1: backend: missing required key 'plugin' (the plug-in's name, see `haptel plugins`)");
 }
@@ -135,12 +136,14 @@ TEST_F(ConfigFiles, UnreadableFile) {
 }
 
 TEST_F(ConfigFiles, SetOverridesApplyBeforeValidation) {
-  const TrialConfig c = load(kMinimal, {"control.ik_lambda=0.5", "backend.period_s=0.008", "control.ik_weights=[2, 2, 2, 1, 1, 1]"});
+  const TrialConfig c =
+      load(kMinimal, {"control.ik_lambda=0.5", "backend.period_s=0.008", "control.ik_weights=[2, 2, 2, 1, 1, 1]"});
   EXPECT_DOUBLE_EQ(c.values.number("control.ik_lambda"), 0.5);
   EXPECT_EQ(c.values.string("control.ik_weights"), "2,2,2,1,1,1");
   EXPECT_EQ(c.backend.params[0].text, "0.008");
   EXPECT_NE(c.effective_yaml.find("ik_lambda: 0.5"), std::string::npos) << c.effective_yaml;
-  EXPECT_EQ(error_of(kMinimal, {"control.bogus=1"}), file() + " (--set): control.bogus: unknown key (see README.md 'Config format' for the keys)");
+  EXPECT_EQ(error_of(kMinimal, {"control.bogus=1"}),
+            file() + " (--set): control.bogus: unknown key (see README.md 'Config format' for the keys)");
   EXPECT_EQ(error_of(kMinimal, {"no_equals_sign"}), "--set no_equals_sign: expected key.path=value");
 }
 
@@ -164,7 +167,8 @@ TEST(CanonicalValue, Types) {
 }
 
 TEST_F(ConfigFiles, AnEnumKeyTakesOnlyItsAllowedValuesNamingFileLineAndKey) {
-  EXPECT_EQ(load(std::string(kMinimal) + "estimation:\n  estimator: momentum_observer\n").values.string("estimation.estimator"),
+  EXPECT_EQ(load(std::string(kMinimal) + "estimation:\n  estimator: momentum_observer\n")
+                .values.string("estimation.estimator"),
             "momentum_observer");
   EXPECT_EQ(error_of(std::string(kMinimal) + "estimation:\n  estimator: kalman\n"),
             file() + ":6: estimation.estimator: expected static or momentum_observer, got 'kalman'");
@@ -173,8 +177,9 @@ TEST_F(ConfigFiles, AnEnumKeyTakesOnlyItsAllowedValuesNamingFileLineAndKey) {
   EXPECT_EQ(error_of(std::string(kMinimal) + "clutch: {source: foot}\n"),
             file() + ":5: clutch.source: expected auto, key or device, got 'foot'");
   // An override is checked like the file's own value.
-  EXPECT_NE(error_of(kMinimal, {"clutch.key_mode=sticky"}).find("clutch.key_mode: expected hold or toggle, got 'sticky'"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(kMinimal, {"clutch.key_mode=sticky"}).find("clutch.key_mode: expected hold or toggle, got 'sticky'"),
+      std::string::npos);
 }
 
 TEST(SchemaEntry, AllowedValuesSplitTheList) {

@@ -98,9 +98,9 @@ TEST(Inspect, ArmAloneReachesThePublishedDHDistance) {
 TEST(Inspect, TextReportShowsChainLimitsPoseJacobianAndGravity) {
   const Result r = inspect(ur5({0, -1.5707963, 0, -1.5707963, 0, 0}, "hand", false));
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* s : {"Chain base_link -> hand", "shoulder_pan_joint", "wrist_3_joint", "ft_sensor", "tool0",
-                        "Joint limits", "6.2832", "150.0000", "28.0000", "Tip pose", "quaternion", "Jacobian",
-                        "Gravity torques"}) {
+  for (const char* s :
+       {"Chain base_link -> hand", "shoulder_pan_joint", "wrist_3_joint", "ft_sensor", "tool0", "Joint limits",
+        "6.2832", "150.0000", "28.0000", "Tip pose", "quaternion", "Jacobian", "Gravity torques"}) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
   }
 }

@@ -15,7 +15,8 @@ using CliRun = haptel_test::CommandRun;
 
 // Runs `haptel <args>` with stderr folded into the output when `with_stderr`.
 CliRun haptel(const std::string& args, bool with_stderr = false) {
-  return haptel_test::run_command(std::string("'") + HAPTEL_BINARY + "' " + args + (with_stderr ? " 2>&1" : " 2>/dev/null"));
+  return haptel_test::run_command(std::string("'") + HAPTEL_BINARY + "' " + args +
+                                  (with_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 const std::string kUrdf = std::string("'") + HAPTEL_UR5_URDF + "'";

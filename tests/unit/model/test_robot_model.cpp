@@ -1,10 +1,10 @@
 // RobotModel against values obtained another way: UR's DH table (ur5_dh.hpp), finite differences of FK
 // and of the potential and kinetic energy, and a 2-link arm worked by hand.
 #include <gtest/gtest.h>
-#include <kdl/chain.hpp>
 #include <urdf_model/model.h>
-#include <Eigen/Eigenvalues>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
+#include <kdl/chain.hpp>
 
 #include <unistd.h>
 
@@ -116,9 +116,9 @@ TEST(RobotModelFK, SensorAndHandSitAlongTheToolAxis) {
 
 TEST(RobotModelFK, LinkPosesCoverEveryLinkInOrder) {
   const RobotModel model(ur5_spec());
-  const std::vector<std::string> expected = {"base_link",     "shoulder_link", "upper_arm_link", "forearm_link",
-                                             "wrist_1_link",  "wrist_2_link",  "wrist_3_link",   "tool0",
-                                             "ft_sensor",     "hand"};
+  const std::vector<std::string> expected = {"base_link",    "shoulder_link", "upper_arm_link", "forearm_link",
+                                             "wrist_1_link", "wrist_2_link",  "wrist_3_link",   "tool0",
+                                             "ft_sensor",    "hand"};
   EXPECT_EQ(model.link_names(), expected);
   ASSERT_EQ(model.links().size(), expected.size());
   EXPECT_EQ(model.links()[1].joint, "shoulder_pan_joint");
@@ -184,13 +184,16 @@ TEST(RobotModelFK, ArmInertiasAreCylindersAlongTheTubes) {
     const auto& in = *urdf->getLink(model.link_names()[static_cast<std::size_t>(k)])->inertial;
     Eigen::Matrix3d I;
     I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-    const Eigen::Matrix3d R = poses[static_cast<std::size_t>(k)].linear() *
-                              Eigen::Quaterniond(in.origin.rotation.w, in.origin.rotation.x, in.origin.rotation.y,
-                                                 in.origin.rotation.z).toRotationMatrix();
+    const Eigen::Matrix3d R =
+        poses[static_cast<std::size_t>(k)].linear() *
+        Eigen::Quaterniond(in.origin.rotation.w, in.origin.rotation.x, in.origin.rotation.y, in.origin.rotation.z)
+            .toRotationMatrix();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(R * I * R.transpose());
     const Eigen::Vector3d axis = eig.eigenvectors().col(0);  // smallest eigenvalue first
-    Eigen::Vector3d tube = poses[static_cast<std::size_t>(k + 1)].translation() - poses[static_cast<std::size_t>(k)].translation();
-    tube -= tube.dot(poses[static_cast<std::size_t>(k)].linear().col(2)) * poses[static_cast<std::size_t>(k)].linear().col(2);
+    Eigen::Vector3d tube =
+        poses[static_cast<std::size_t>(k + 1)].translation() - poses[static_cast<std::size_t>(k)].translation();
+    tube -= tube.dot(poses[static_cast<std::size_t>(k)].linear().col(2)) *
+            poses[static_cast<std::size_t>(k)].linear().col(2);
     EXPECT_NEAR(std::abs(axis.dot(tube.normalized())), 1.0, 1e-9) << in.mass;
   }
 }
@@ -258,8 +261,9 @@ TEST(RobotModelJacobian, MatchesFiniteDifferencesOfFK) {
         const Eigen::AngleAxisd dR(Tp.linear() * Tm.linear().transpose());  // rotation in base axes
         J_fd.block<3, 1>(3, i) = dR.angle() * dR.axis() / (2 * h);
       }
-      EXPECT_LT((J - J_fd).cwiseAbs().maxCoeff(), 1e-7) << "q = " << q.transpose() << "\nJ =\n" << J
-                                                         << "\nJ_fd =\n" << J_fd;
+      EXPECT_LT((J - J_fd).cwiseAbs().maxCoeff(), 1e-7) << "q = " << q.transpose() << "\nJ =\n"
+                                                        << J << "\nJ_fd =\n"
+                                                        << J_fd;
     }
   }
 }
@@ -291,9 +295,8 @@ TEST(RobotModelGravity, ArmAloneMatchesURsCoMsInTheDHConvention) {
   spec.sensor_link.clear();
   const RobotModel model(spec);
   for (const Vector6& q : random_configurations(20, 21)) {
-    const Vector6 g_fd = ur5_dh::gravity_from_potential(q, [](const ur5_dh::Vec6& x) {
-      return ur5_dh::potential(x, false);
-    });
+    const Vector6 g_fd =
+        ur5_dh::gravity_from_potential(q, [](const ur5_dh::Vec6& x) { return ur5_dh::potential(x, false); });
     EXPECT_LT((model.gravity(q) - g_fd).cwiseAbs().maxCoeff(), 1e-6)
         << "q = " << q.transpose() << "\nmodel " << model.gravity(q).transpose() << "\nDH    " << g_fd.transpose();
   }
@@ -302,9 +305,8 @@ TEST(RobotModelGravity, ArmAloneMatchesURsCoMsInTheDHConvention) {
 TEST(RobotModelGravity, IncludesSensorAndHand) {
   const RobotModel model(ur5_spec());
   for (const Vector6& q : random_configurations(20, 22)) {
-    const Vector6 g_fd = ur5_dh::gravity_from_potential(q, [](const ur5_dh::Vec6& x) {
-      return ur5_dh::potential(x, true);
-    });
+    const Vector6 g_fd =
+        ur5_dh::gravity_from_potential(q, [](const ur5_dh::Vec6& x) { return ur5_dh::potential(x, true); });
     EXPECT_LT((model.gravity(q) - g_fd).cwiseAbs().maxCoeff(), 1e-6) << "q = " << q.transpose();
   }
   // At q = 0 the arm is horizontal: joint 1 (vertical axis) carries nothing, and the 0.755 kg after the
@@ -329,9 +331,8 @@ TEST(RobotModelGravity, HandMassAndCoGOverride) {
   EXPECT_TRUE(model.hand_cog_S().isApprox(spec.hand_cog_E));  // T_S_E = I in ur5.urdf
   const Eigen::Vector3d cog_6 = spec.hand_cog_E + Eigen::Vector3d(0, 0, ur5_dh::kSensorThickness);
   for (const Vector6& q : random_configurations(10, 23)) {
-    const Vector6 g_fd = ur5_dh::gravity_from_potential(q, [&](const ur5_dh::Vec6& x) {
-      return ur5_dh::potential(x, true, kG, 1.3, cog_6);
-    });
+    const Vector6 g_fd = ur5_dh::gravity_from_potential(
+        q, [&](const ur5_dh::Vec6& x) { return ur5_dh::potential(x, true, kG, 1.3, cog_6); });
     EXPECT_LT((model.gravity(q) - g_fd).cwiseAbs().maxCoeff(), 1e-6) << "q = " << q.transpose();
   }
   // Default: the URDF's 0.5 kg at 0.06 m.
@@ -368,15 +369,21 @@ std::string two_link_urdf(bool rotated_inertial) {
   <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
     <origin xyz="0 0 0.2" rpy="0 0 0"/><axis xyz="0 1 0"/>
     <limit lower="-3" upper="3" velocity="2" effort="100"/></joint>
-  <link name="l1"><inertial><origin xyz=")" << r1 << R"( 0 0"/><mass value=")" << m1 << R"("/>
-    <inertia ixx="0.001" iyy=")" << Iy1 << R"(" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l1"><inertial><origin xyz=")"
+    << r1 << R"( 0 0"/><mass value=")" << m1 << R"("/>
+    <inertia ixx="0.001" iyy=")"
+    << Iy1 << R"(" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
   <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
-    <origin xyz=")" << l1 << R"( 0 0"/><axis xyz="0 1 0"/>
+    <origin xyz=")"
+    << l1 << R"( 0 0"/><axis xyz="0 1 0"/>
     <limit lower="-3" upper="3" velocity="2" effort="100"/></joint>
-  <link name="l2"><inertial><origin xyz=")" << r2 << R"( 0 0"/><mass value=")" << m2 << R"("/>
-    <inertia ixx="0.001" iyy=")" << Iy2 << R"(" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><origin xyz=")"
+    << r2 << R"( 0 0"/><mass value=")" << m2 << R"("/>
+    <inertia ixx="0.001" iyy=")"
+    << Iy2 << R"(" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
   <joint name="j3" type="revolute"><parent link="l2"/><child link="w1"/>
-    <origin xyz=")" << l2 << R"( 0 0"/><axis xyz="1 0 0"/>
+    <origin xyz=")"
+    << l2 << R"( 0 0"/><axis xyz="1 0 0"/>
     <limit lower="-3" upper="3" velocity="2" effort="10"/></joint>
   <link name="w1"/>
   <joint name="j4" type="revolute"><parent link="w1"/><child link="w2"/><axis xyz="0 1 0"/>
@@ -390,10 +397,12 @@ std::string two_link_urdf(bool rotated_inertial) {
   <link name="tip"><inertial>)";
   if (rotated_inertial) {
     u << R"(<origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/><mass value=")" << m3 << R"("/>
-    <inertia ixx=")" << Ia << R"(" iyy=")" << Ib << R"(" izz=")" << Ic << R"(" ixy="0" ixz="0" iyz="0"/>)";
+    <inertia ixx=")"
+      << Ia << R"(" iyy=")" << Ib << R"(" izz=")" << Ic << R"(" ixy="0" ixz="0" iyz="0"/>)";
   } else {  // the same body with its inertia written directly in the tip frame
     u << R"(<origin xyz="0 0 0" rpy="0 0 0"/><mass value=")" << m3 << R"("/>
-    <inertia ixx=")" << Ic << R"(" iyy=")" << Ib << R"(" izz=")" << Ia << R"(" ixy="0" ixz="0" iyz="0"/>)";
+    <inertia ixx=")"
+      << Ic << R"(" iyy=")" << Ib << R"(" izz=")" << Ia << R"(" ixy="0" ixz="0" iyz="0"/>)";
   }
   u << R"(</inertial></link>
 </robot>
@@ -489,9 +498,9 @@ TEST(RobotModelDynamics, MassMatrixGivesTheKineticEnergyOfTheLinks) {
       if (!link->inertial) continue;
       const auto& in = *link->inertial;
       const Eigen::Vector3d c(in.origin.position.x, in.origin.position.y, in.origin.position.z);
-      const Eigen::Matrix3d R_o = Eigen::Quaterniond(in.origin.rotation.w, in.origin.rotation.x,
-                                                     in.origin.rotation.y, in.origin.rotation.z)
-                                      .toRotationMatrix();
+      const Eigen::Matrix3d R_o =
+          Eigen::Quaterniond(in.origin.rotation.w, in.origin.rotation.x, in.origin.rotation.y, in.origin.rotation.z)
+              .toRotationMatrix();
       Eigen::Matrix3d I;
       I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       const Eigen::Vector3d v = (Tp[k] * c - Tm[k] * c) / (2 * h);
@@ -525,7 +534,7 @@ TEST(RobotModelDynamics, CoriolisMatchesChristoffelSymbolsOfTheMassMatrix) {
     Matrix6 Mdot = Matrix6::Zero();
     for (int k = 0; k < 6; ++k) Mdot += dM[k] * qd(k);
     Vector6 expected;
-    for (int i = 0; i < 6; ++i) expected(i) = (Mdot * qd)(i) - 0.5 * qd.dot(dM[i] * qd);
+    for (int i = 0; i < 6; ++i) expected(i) = (Mdot * qd)(i)-0.5 * qd.dot(dM[i] * qd);
     const Vector6 c = model.coriolis(q, qd);
     EXPECT_LT((c - expected).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, expected.cwiseAbs().maxCoeff()))
         << "q = " << q.transpose() << "\nc        " << c.transpose() << "\nexpected " << expected.transpose();
@@ -593,7 +602,8 @@ TEST(RobotModelErrors, MissingFile) {
 
 TEST(RobotModelErrors, XmlSyntaxErrorNamesTheLine) {
   TempDir dir;
-  const std::string path = dir.write("broken.urdf", "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n");
+  const std::string path =
+      dir.write("broken.urdf", "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n");
   const std::string msg = error_of(two_link_spec(path));
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
   EXPECT_NE(msg.find("line "), std::string::npos) << msg;
@@ -656,14 +666,14 @@ TEST(RobotModelErrors, UnknownLinksAndWrongChains) {
 TEST(RobotModelErrors, AKinematicLoopIsAnErrorNotAHang) {
   // a and b are each other's parent: walking up from a never reaches the base.
   TempDir dir;
-  const std::string urdf = dir.write(
-      "loop.urdf",
-      "<robot name='loop'><link name='base_link'/><link name='a'/><link name='b'/><link name='c'/>"
-      "<joint name='j0' type='fixed'><parent link='base_link'/><child link='c'/></joint>"
-      "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"
-      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint>"
-      "<joint name='j2' type='revolute'><parent link='b'/><child link='a'/><axis xyz='0 0 1'/>"
-      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>");
+  const std::string urdf =
+      dir.write("loop.urdf",
+                "<robot name='loop'><link name='base_link'/><link name='a'/><link name='b'/><link name='c'/>"
+                "<joint name='j0' type='fixed'><parent link='base_link'/><child link='c'/></joint>"
+                "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"
+                "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint>"
+                "<joint name='j2' type='revolute'><parent link='b'/><child link='a'/><axis xyz='0 0 1'/>"
+                "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>");
   ModelSpec spec;
   spec.urdf_path = urdf;
   spec.flange_link = spec.sensor_link = "";

@@ -25,9 +25,8 @@ inline constexpr std::array<Row, 6> kDH = {{
 }};
 inline constexpr std::array<double, 6> kMass = {3.7, 8.393, 2.33, 1.219, 1.219, 0.1879};
 inline const std::array<Eigen::Vector3d, 6> kCoM = {
-    Eigen::Vector3d(0, -0.02561, 0.00193), Eigen::Vector3d(0.2125, 0, 0.11336),
-    Eigen::Vector3d(0.15, 0, 0.0265),      Eigen::Vector3d(0, -0.0018, 0.01634),
-    Eigen::Vector3d(0, 0.0018, 0.01634),   Eigen::Vector3d(0, 0, -0.001159)};
+    Eigen::Vector3d(0, -0.02561, 0.00193), Eigen::Vector3d(0.2125, 0, 0.11336), Eigen::Vector3d(0.15, 0, 0.0265),
+    Eigen::Vector3d(0, -0.0018, 0.01634),  Eigen::Vector3d(0, 0.0018, 0.01634), Eigen::Vector3d(0, 0, -0.001159)};
 
 // The payload after the flange as the issue specifies it: ATI Gamma 0.255 kg, 33.3 mm thick, CoG at its
 // middle; hand 0.5 kg with CoG 0.06 m beyond the sensor's tool-side face. Positions in DH frame 6.
@@ -68,9 +67,9 @@ inline std::array<Eigen::Isometry3d, 6> frames(const Vec6& q) {
 
 // Gravitational potential energy U(q) = -sum m_i g_B . p_i(q) of the arm (and, optionally, the sensor
 // and a hand of mass m_hand with CoG hand_cog in DH frame 6), g_B = (0, 0, -g).
-inline double potential(const Vec6& q, bool with_payload, double g = 9.81, double m_hand = kHandMass,
-                        const Eigen::Vector3d& hand_cog_6 = Eigen::Vector3d(0, 0, kSensorThickness +
-                                                                                      kHandCoGFromSensorFace)) {
+inline double potential(
+    const Vec6& q, bool with_payload, double g = 9.81, double m_hand = kHandMass,
+    const Eigen::Vector3d& hand_cog_6 = Eigen::Vector3d(0, 0, kSensorThickness + kHandCoGFromSensorFace)) {
   const auto F = frames(q);
   double U = 0;
   for (int i = 0; i < 6; ++i) U += kMass[i] * g * (F[i] * kCoM[i]).z();

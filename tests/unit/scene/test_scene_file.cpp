@@ -41,7 +41,8 @@ forces:
   EXPECT_DOUBLE_EQ((*s.q0)[1], -1.0);
   ASSERT_EQ(s.objects.size(), 3u);
   EXPECT_EQ(s.target, "ball") << "the ball is the default target";
-  EXPECT_NEAR(s.objects[0].mass_kg, 190.0 * 4.0 / 3.0 * M_PI * 0.04 * 0.04 * 0.04, 1e-12) << "mass from the material density";
+  EXPECT_NEAR(s.objects[0].mass_kg, 190.0 * 4.0 / 3.0 * M_PI * 0.04 * 0.04 * 0.04, 1e-12)
+      << "mass from the material density";
   EXPECT_DOUBLE_EQ(s.objects[1].mass_kg, 0.3);
   EXPECT_TRUE(s.objects[2].is_static);
   EXPECT_EQ(s.objects[1].material.name, "soft");
@@ -65,19 +66,25 @@ TEST(SceneFile, ErrorsNameTheFileTheLineTheFieldAndWhatWasExpected) {
             "s.yaml:2: objects[0].shape: expected box, cylinder or sphere, got 'cone'");
   const std::string unknown = error_of("table: {size: [1, 1, 0.1], colour: [1, 0, 0], legs: 4}\n");
   EXPECT_NE(unknown.find("s.yaml:1: table.legs: unknown key"), std::string::npos) << unknown;
-  const std::string material = error_of("objects:\n\n  - {name: a, shape: sphere, size: [0.1], pose: {xyz: [0, 0, 0]}, material: jelly}\n");
+  const std::string material =
+      error_of("objects:\n\n  - {name: a, shape: sphere, size: [0.1], pose: {xyz: [0, 0, 0]}, material: jelly}\n");
   EXPECT_NE(material.find("s.yaml:3: objects[0].material: unknown material 'jelly'"), std::string::npos) << material;
-  EXPECT_NE(error_of("objects:\n  - {name: a, shape: sphere, size: [0.1], pose: {xyz: [0, 0, 0]}}\n  - {name: a, shape: sphere, size: [0.1], pose: {xyz: [1, 0, 0]}}\n")
+  EXPECT_NE(error_of("objects:\n  - {name: a, shape: sphere, size: [0.1], pose: {xyz: [0, 0, 0]}}\n  - {name: a, "
+                     "shape: sphere, size: [0.1], pose: {xyz: [1, 0, 0]}}\n")
                 .find("duplicate object name 'a'"),
             std::string::npos);
   EXPECT_NE(error_of("target: rock\n").find("target: no object named 'rock'"), std::string::npos);
-  EXPECT_NE(error_of("forces:\n  - {link: a, force: [0, 0, 1], start: 2, end: 1}\n").find("s.yaml:2: forces[0].end: expected a time after start"),
+  EXPECT_NE(error_of("forces:\n  - {link: a, force: [0, 0, 1], start: 2, end: 1}\n")
+                .find("s.yaml:2: forces[0].end: expected a time after start"),
             std::string::npos);
-  EXPECT_NE(error_of("objects: [{name: a, shape: box, size: [1, 1, x], pose: {xyz: [0, 0, 0]}}]\n").find("objects[0].size[2]: expected a number, got 'x'"),
+  EXPECT_NE(error_of("objects: [{name: a, shape: box, size: [1, 1, x], pose: {xyz: [0, 0, 0]}}]\n")
+                .find("objects[0].size[2]: expected a number, got 'x'"),
             std::string::npos);
   EXPECT_NE(error_of("name: [unclosed\n").find("YAML syntax error"), std::string::npos);
-  EXPECT_NE(error_of("objects:\n  - {name: a, shape: box, size: [1, 1, 1], pose: {xyz: [0, 0, 0]}, static: true, mass: 2}\n").find("a static object has no mass"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("objects:\n  - {name: a, shape: box, size: [1, 1, 1], pose: {xyz: [0, 0, 0]}, static: true, mass: 2}\n")
+          .find("a static object has no mass"),
+      std::string::npos);
 }
 
 TEST(SceneFile, ShippedScenesLoad) {

@@ -86,8 +86,8 @@ TEST(SdkRandom, Splitmix64IsTheReferenceMix) {
 TEST(SdkRandom, Xoshiro256ssFromAStateIsTheReferenceGenerator) {
   // xoshiro256** from the state {1, 2, 3, 4}, as the authors' C code draws it.
   Xoshiro256ss g(Xoshiro256ss::State{1, 2, 3, 4});
-  for (uint64_t want : {11520ull, 0ull, 1509978240ull, 1215971899390074240ull, 1216172134540287360ull,
-                        607988272756665600ull})
+  for (uint64_t want :
+       {11520ull, 0ull, 1509978240ull, 1215971899390074240ull, 1216172134540287360ull, 607988272756665600ull})
     EXPECT_EQ(g.next(), want);
 }
 

@@ -24,10 +24,14 @@ using haptel::stages::SurfacePoint;
 double area(const Primitive& p) {
   const double r = p.size.x(), h = p.size.y();
   switch (p.kind) {
-    case Primitive::Box: return 2 * (p.size.x() * p.size.y() + p.size.y() * p.size.z() + p.size.x() * p.size.z());
-    case Primitive::Cylinder: return 2 * kPi * r * h + 2 * kPi * r * r;
-    case Primitive::Capsule: return 2 * kPi * r * h + 4 * kPi * r * r;
-    case Primitive::Sphere: return 4 * kPi * r * r;
+    case Primitive::Box:
+      return 2 * (p.size.x() * p.size.y() + p.size.y() * p.size.z() + p.size.x() * p.size.z());
+    case Primitive::Cylinder:
+      return 2 * kPi * r * h + 2 * kPi * r * r;
+    case Primitive::Capsule:
+      return 2 * kPi * r * h + 4 * kPi * r * r;
+    case Primitive::Sphere:
+      return 4 * kPi * r * r;
   }
   return 0;
 }
@@ -134,7 +138,8 @@ struct Ur5 {
       dq[i] = h;
       model.link_poses(q + dq, plus);
       model.link_poses(q - dq, minus);
-      const Vector3d dp = (plus[static_cast<std::size_t>(link)] * p_L - minus[static_cast<std::size_t>(link)] * p_L) / (2 * h);
+      const Vector3d dp =
+          (plus[static_cast<std::size_t>(link)] * p_L - minus[static_cast<std::size_t>(link)] * p_L) / (2 * h);
       tau[i] = f_B.dot(dp);
     }
     return tau;
@@ -175,7 +180,8 @@ TEST(ContactLocator, CandidatesCoverTheArmUpToTheSensorAndNothingTheSensorMeasur
   }
   // The sensor's own housing is on the robot side of its measuring face: a joint-6 candidate.
   bool housing = false;
-  for (const auto& s : u.locator.candidates(6)) housing = housing || names[static_cast<std::size_t>(s.link)] == "ft_sensor";
+  for (const auto& s : u.locator.candidates(6))
+    housing = housing || names[static_cast<std::size_t>(s.link)] == "ft_sensor";
   EXPECT_TRUE(housing);
 }
 
@@ -253,7 +259,8 @@ TEST(ContactLocator, FindsAPushBeyondTheIsolatedLinkFromTheDistalJointsTorques) 
       const auto r = u.locator.locate(2, T_B_L, J, p_E, tau);
       ASSERT_TRUE(r.on_isolated_link.found);
       ASSERT_TRUE(r.beyond.found);
-      EXPECT_TRUE(std::any_of(link2.begin(), link2.end(), [&](const SurfacePoint& s) { return s.link == r.on_isolated_link.link; }));
+      EXPECT_TRUE(std::any_of(link2.begin(), link2.end(),
+                              [&](const SurfacePoint& s) { return s.link == r.on_isolated_link.link; }));
       // What the contact_point map renders: the isolated link's magnitude along the beyond candidate's
       // direction, in E.
       if (std::abs(tau[1]) > 0.5) {
@@ -280,7 +287,8 @@ TEST(ContactLocator, FindsAPushBeyondTheIsolatedLinkFromTheDistalJointsTorques) 
       } else {
         // Its torques by the second method, at the found point of the found link.
         const Isometry3d& T_found = T_B_L[static_cast<std::size_t>(r.beyond.link)];
-        const Vector6 tau_found = u.torques(q, r.beyond.link, T_found.inverse(Eigen::Isometry) * r.beyond.p_B, r.beyond.f_B);
+        const Vector6 tau_found =
+            u.torques(q, r.beyond.link, T_found.inverse(Eigen::Isometry) * r.beyond.p_B, r.beyond.f_B);
         EXPECT_LT((tau_found - tau).cwiseAbs().maxCoeff(), 0.25 * tau.cwiseAbs().maxCoeff());
       }
     }

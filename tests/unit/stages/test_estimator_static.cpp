@@ -44,8 +44,9 @@ TEST(EstimatorStatic, Eq3TorqueFromCurrent) {
 TEST(EstimatorStatic, Eq7And8HandWeightInTheSensorFrameByHand) {
   const double m = 0.5;  // weight 4.905 N
   // Sensor z up (R = I): the weight pulls along -z_S; CoG 2 cm off axis gives a moment about y.
-  EXPECT_LT((hand_gravity_wrench(Matrix3d::Identity(), m, {0.02, 0, 0.06}, kGravity) -
-             v6(0, 0, -4.905, 0, 0.0981, 0)).norm(), 1e-12);
+  EXPECT_LT(
+      (hand_gravity_wrench(Matrix3d::Identity(), m, {0.02, 0, 0.06}, kGravity) - v6(0, 0, -4.905, 0, 0.0981, 0)).norm(),
+      1e-12);
   // Tool pointing down (R = Rx(pi)): the weight pulls along +z_S, away from the flange.
   EXPECT_LT((hand_gravity_wrench(Rx(kPi), m, {0.02, 0, 0.06}, kGravity) - v6(0, 0, 4.905, 0, -0.0981, 0)).norm(),
             1e-12);
@@ -118,7 +119,7 @@ TEST(EstimatorStatic, Eq12SigmoidFriction) {
   const Vector6 F = friction_torque(Vector6::Constant(0.01), L, 50);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(F[i], L[i] * 0.24491866240370913, 1e-12);
   EXPECT_LT((friction_torque(Vector6::Constant(-0.01), L, 50) + F).norm(), 1e-12);  // odd
-  EXPECT_LT((friction_torque(Vector6::Constant(2.0), L, 50) - L).norm(), 1e-12);     // saturates at L
+  EXPECT_LT((friction_torque(Vector6::Constant(2.0), L, 50) - L).norm(), 1e-12);    // saturates at L
 }
 
 TEST(EstimatorStatic, ViscousFrictionAddsBTimesVelocityToEq12) {
@@ -168,10 +169,10 @@ TEST(EstimatorStatic, Eq11UsesTheSensorJacobianAndTheWrenchInTheBaseFrame) {
   const StaticEstimator dut(cfg);
   EstimatorInput in;
   in.J_B_S.setZero();
-  in.J_B_S(0, 0) = 1.0;  // v_x = q̇1
-  in.J_B_S(5, 1) = 1.0;  // ω_z = q̇2
+  in.J_B_S(0, 0) = 1.0;                                // v_x = q̇1
+  in.J_B_S(5, 1) = 1.0;                                // ω_z = q̇2
   in.T_B_S = in.T_B_E = pose({0, 0, 0}, Rz(kPi / 2));  // x_S = y_B, y_S = -x_B
-  in.w_S = v6(0, -2, 0, 0, 0, 0.7);                   // f_B = (2, 0, 0), n_B = (0, 0, 0.7)
+  in.w_S = v6(0, -2, 0, 0, 0, 0.7);                    // f_B = (2, 0, 0), n_B = (0, 0, 0.7)
   ContactEstimate out;
   dut.estimate_hand(in, out);
   EXPECT_LT((out.tau_e - v6(2, 0.7, 0, 0, 0, 0)).norm(), 1e-12);
@@ -241,7 +242,8 @@ TEST(EstimatorContactLink, RecoversAForceAtTheLinksCentreOfMassFromItsJointTorqu
   EXPECT_LT((w.head<3>() - T_B_E.linear().transpose() * f_B).norm(), 1e-5) << w.transpose();
   EXPECT_EQ(w.tail<3>().norm(), 0.0);
   // The default damping (levers under ~5 cm not trusted) costs a few per cent here, not the direction.
-  const Vector6 wd = haptel::stages::link_contact_wrench(J, T_B_E, point(q), 3, tau, StaticEstimatorConfig{}.link_force_damping);
+  const Vector6 wd =
+      haptel::stages::link_contact_wrench(J, T_B_E, point(q), 3, tau, StaticEstimatorConfig{}.link_force_damping);
   EXPECT_NEAR(wd.head<3>().norm(), f_B.norm(), 0.1 * f_B.norm());
   EXPECT_GT(wd.head<3>().normalized().dot(T_B_E.linear().transpose() * f_B.normalized()), 0.98);
 }

@@ -26,11 +26,11 @@ TEST(GraspMap, Eq1UndefinedDirectionsGiveNaN) {
 }
 
 TEST(GraspMap, Eq6ZeroOpenOneClosedNotTheMinusSignAsPrinted) {
-  EXPECT_DOUBLE_EQ(grasp_command(0.0), 0.0);         // index parallel to the palm: 0 % closure
-  EXPECT_DOUBLE_EQ(grasp_command(kPi / 4), 0.25);    // the printed -g_h/pi would give -0.25
+  EXPECT_DOUBLE_EQ(grasp_command(0.0), 0.0);       // index parallel to the palm: 0 % closure
+  EXPECT_DOUBLE_EQ(grasp_command(kPi / 4), 0.25);  // the printed -g_h/pi would give -0.25
   EXPECT_DOUBLE_EQ(grasp_command(kPi / 2), 0.5);
-  EXPECT_DOUBLE_EQ(grasp_command(kPi), 1.0);         // bent 180 deg: 100 %
-  EXPECT_DOUBLE_EQ(grasp_command(-0.1), 0.0);        // clamped
+  EXPECT_DOUBLE_EQ(grasp_command(kPi), 1.0);   // bent 180 deg: 100 %
+  EXPECT_DOUBLE_EQ(grasp_command(-0.1), 0.0);  // clamped
   EXPECT_DOUBLE_EQ(grasp_command(4.0), 1.0);
   EXPECT_TRUE(std::isnan(grasp_command(NAN)));
 }

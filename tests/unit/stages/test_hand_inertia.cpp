@@ -35,7 +35,7 @@ TEST(HandInertia, AccelerationIsTheBackwardDifferenceOfTheCogVelocityInB) {
   EXPECT_EQ(first.band_N, 0.0);
   const auto second = h.update(J, R_B_S, v6(2, 0, 0, 0, 0, 0), kDt);
   EXPECT_LT((second.a_cog_B - Vector3d(90.0, 0, 0)).norm(), 1e-9);  // 0.9 m/s in 0.01 s
-  EXPECT_EQ(second.band_N, 0.0);  // no previous acceleration yet
+  EXPECT_EQ(second.band_N, 0.0);                                    // no previous acceleration yet
   // The acceleration stops: the band is m |Δa| = 0.5 · 90 N.
   const auto third = h.update(J, R_B_S, v6(2, 0, 0, 0, 0, 0), kDt);
   EXPECT_LT(third.a_cog_B.norm(), 1e-9);

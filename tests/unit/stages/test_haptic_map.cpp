@@ -60,6 +60,4 @@ TEST(HapticMap, BadMotorAxesAreRejectedWithWhatWasExpected) {
   }
 }
 
-TEST(HapticMap, NonFiniteForceIsSilent) {
-  EXPECT_FALSE(map_channel({NAN, 100, 0}, 5.0, 15.0, kPaperMotorAxes).active);
-}
+TEST(HapticMap, NonFiniteForceIsSilent) { EXPECT_FALSE(map_channel({NAN, 100, 0}, 5.0, 15.0, kPaperMotorAxes).active); }

@@ -163,8 +163,8 @@ TEST(MomentumObserver, AnUnseenBrakePulseIsSamplingErrorWhenTheVelocityJumps) {
       // Held still by the motor against the contact: the motor's sampled torque balances it, τ = −20,
       // and the external 20 N·m keeps p at zero.
       const Vector6 tau = k >= 3 ? v6(0, -20, 0, 0, 0, 0) : Vector6::Zero();
-      const Vector6& r = dut.update(v6(0, p, 0, 0, 0, 0), tau, Vector6::Zero(), Vector6::Zero(), Vector6::Zero(), dt,
-                                    change);
+      const Vector6& r =
+          dut.update(v6(0, p, 0, 0, 0, 0), tau, Vector6::Zero(), Vector6::Zero(), Vector6::Zero(), dt, change);
       const double above = std::abs(r[1]) - dut.sampling_uncertainty()[1];
       if (k == 3) {
         EXPECT_LE(above, 1e-9);
@@ -204,7 +204,8 @@ TEST(MomentumObserver, StableAtALargeGainTimesPeriod) {
   MomentumObserver dut(MomentumObserverConfig{500.0});  // K dt = 4 at 8 ms: explicit Euler would diverge
   dut.reset(Vector6::Zero());
   const Vector6 tau_ext = v6(1, 2, 3, 4, 5, 6);
-  for (int k = 0; k < 100; ++k) dut.update(Vector6::Zero(), -tau_ext, Vector6::Zero(), Vector6::Zero(), Vector6::Zero(), 0.008);
+  for (int k = 0; k < 100; ++k)
+    dut.update(Vector6::Zero(), -tau_ext, Vector6::Zero(), Vector6::Zero(), Vector6::Zero(), 0.008);
   EXPECT_LT((dut.residual() - tau_ext).norm(), 1e-9);
 }
 

@@ -54,8 +54,8 @@ TEST(ObserverEstimator, AHandLoadNeverReachesTheArmAndAnArmContactDoes) {
   double worst_hand_leak = 0;
   ContactEstimate est;
   for (int k = 0; k < 400; ++k) {
-    const bool pushed = k >= 50;         // a hand contact, at once
-    const bool arm_touched = k >= 200;   // then an arm contact as well
+    const bool pushed = k >= 50;        // a hand contact, at once
+    const bool arm_touched = k >= 200;  // then an arm contact as well
     const Vector6 w_load_B = weight + (pushed ? push : Vector6::Zero());
     // Motors hold the arm still against everything on it.
     est.tau = rest.model.gravity(rest.q) - rest.in.J_B_S.transpose() * (w_load_B - weight) -

@@ -156,8 +156,10 @@ void run_fig6(const RobotModel& model, const haptel::config::Values& values, boo
     Loads loads;
     bool arm_on, hand_on;
   };
-  const Phase phases[] = {{"unloaded", none, false, false}, {"arm", arm, true, false},
-                          {"arm and hand", both, true, true}, {"hand", hand, false, true},
+  const Phase phases[] = {{"unloaded", none, false, false},
+                          {"arm", arm, true, false},
+                          {"arm and hand", both, true, true},
+                          {"hand", hand, false, true},
                           {"unloaded again", none, false, false}};
   for (const auto& ph : phases) {
     CycleResult out;
@@ -261,8 +263,8 @@ TEST(PipelineOffsetHand, Fig6HoldsWhenTheHandFrameIsNotTheSensorFrame) {
   ASSERT_NE(at, std::string::npos);
   urdf.replace(at, std::string("<origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>").size(),
                "<origin xyz=\"0.01 -0.02 0.09\" rpy=\"0.3 0 0.5\"/>");
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("haptel_stages_offset_hand_" + std::to_string(::getpid()) + ".urdf");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("haptel_stages_offset_hand_" + std::to_string(::getpid()) + ".urdf");
   std::ofstream(path) << urdf;
   auto spec = ur5_spec();
   spec.urdf_path = path.string();
@@ -280,7 +282,8 @@ TEST(PipelineOffsetHand, Fig6HoldsWhenTheHandFrameIsNotTheSensorFrame) {
   const auto dut_owner = make_pipeline(values, model);
   Pipeline& dut = *dut_owner;
   const haptel_hand_sample h = idle_hand();
-  for (const Vector6& q : {v6(0, -1, 1, 0, 0, 0), v6(0.5, -2.0, 0.7, 1.0, 1.2, -2.0), v6(-1, -0.4, 2.1, -2.5, 0.3, 1.0)}) {
+  for (const Vector6& q :
+       {v6(0, -1, 1, 0, 0, 0), v6(0.5, -2.0, 0.7, 1.0, 1.2, -2.0), v6(-1, -0.4, 2.1, -2.5, 0.3, 1.0)}) {
     Fig6 fig(model, q);
     fig.sensor_offset.setZero();
     CycleResult out;

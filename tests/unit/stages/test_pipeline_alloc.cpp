@@ -49,10 +49,10 @@ void expect_no_allocations(const char* estimator) {
   dut.request_bias();
   const long long before = haptel_test::allocations_this_thread();
   for (int k = 0; k < 400; ++k) {
-    h.clutch = (k / 50) % 2;                      // engage and release
-    h.T_L_H[12] = 0.0005 * k;                     // hand moving along x of L
-    h.tracking_valid = k % 97 != 0;               // occasional tracking loss
-    const double push = (k / 100) % 2 ? 20.0 : 0.0;  // hand contact on and off
+    h.clutch = (k / 50) % 2;                                                 // engage and release
+    h.T_L_H[12] = 0.0005 * k;                                                // hand moving along x of L
+    h.tracking_valid = k % 97 != 0;                                          // occasional tracking loss
+    const double push = (k / 100) % 2 ? 20.0 : 0.0;                          // hand contact on and off
     out = dut.cycle(state_at(model, q, k == 390 ? 500.0 : push), h, 0.008);  // one safety stop
     for (int i = 0; i < 6; ++i) q[i] += out.command.qd[i] * 0.008;
   }

@@ -24,7 +24,7 @@ TEST(SafetyMonitor, DefaultsAreTheURLimitsAndSoftLimitsBelowThem) {
 
 TEST(SafetyMonitor, NormalWithinLimits) {
   SafetyInput in;
-  in.f_ee_E = {100, 30, 0};                 // 104 N
+  in.f_ee_E = {100, 30, 0};  // 104 N
   in.tau_ext = v6(-33, 30, 20, 7.9, -7.9, 0);
   const auto v = check_safety(in, defaults());
   EXPECT_EQ(v.code, kSafetyNormal);

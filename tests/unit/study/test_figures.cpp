@@ -28,8 +28,7 @@ class StudyFigures : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("haptel_figures_" + std::to_string(::getpid()) + "_" + info->name());
+    dir_ = fs::temp_directory_path() / ("haptel_figures_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -162,17 +161,17 @@ std::vector<TrialRecord> study(double sw_tau, double f_spread = 1.0) {
         for (int rep = 0; rep < 2; ++rep) {
           const bool sw = std::string(env) == "soft" && std::string(fb) == "W";
           const double tau = sw ? sw_tau : 20.0;
-          out.push_back(trial(s, env, fb, rep == 0 || sw, tau + (rep ? 1 : -1), 12.0 + f_spread * (s - 2),
-                              80.0 + 10 * s));
+          out.push_back(
+              trial(s, env, fb, rep == 0 || sw, tau + (rep ? 1 : -1), 12.0 + f_spread * (s - 2), 80.0 + 10 * s));
         }
   return out;
 }
 
 TEST_F(StudyFigures, Fig9WritesSvgWithPanelTitlesAndASensiblePng) {
   write_fig9(study(10.0), dir());
-  expect_svg(dir_ / "fig9.svg", {"(a) Success rate", "(b) Arm collision torque", "(c) Hand/wrist collision force",
-                                 "(d) Completion time", "success rate (%)", "completion time (s)", "SW", "SN",
-                                 "HW", "HN"});
+  expect_svg(dir_ / "fig9.svg",
+             {"(a) Success rate", "(b) Arm collision torque", "(c) Hand/wrist collision force", "(d) Completion time",
+              "success rate (%)", "completion time (s)", "SW", "SN", "HW", "HN"});
   const cv::Mat img = load_png(dir_ / "fig9.png");
   expect_sensible_png(img);
   for (const cv::Vec3b& c : {kSW, kSN, kHW, kHN}) EXPECT_GT(pixels_of(img, c).count, 500);

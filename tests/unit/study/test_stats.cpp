@@ -55,7 +55,10 @@ std::vector<RReference> r_references() {
   for (int i = 1; i <= 12; ++i) squares.push_back(double(i) * i);
   for (int i = 1; i <= 20; ++i) logs.push_back(std::log(double(i)));
   return {
-      {"Shapiro & Wilk 1965 example", {148, 154, 158, 160, 161, 162, 166, 170, 182, 195, 236}, 0.7888146948, 0.006703814057},
+      {"Shapiro & Wilk 1965 example",
+       {148, 154, 158, 160, 161, 162, 166, 170, 182, 195, 236},
+       0.7888146948,
+       0.006703814057},
       {"n=3 exact", {0, 1, 3}, 0.9642857143, 0.636886845},
       {"n=4", {1, 2, 3, 10}, 0.8068856646, 0.1151529818},
       {"n=5", {2.1, 3.4, 1.9, 5.6, 4.4}, 0.9320849396, 0.6106559051},
@@ -211,7 +214,8 @@ TEST(ShapiroWilk, ThreeValuesExact) {
 }
 
 TEST(ShapiroWilk, RefusesWhatItCannotTest) {
-  for (const std::vector<double>& x : std::vector<std::vector<double>>{{}, {1.0}, {1.0, 2.0}, {4, 4, 4, 4}, {1, 2, NAN}}) {
+  for (const std::vector<double>& x :
+       std::vector<std::vector<double>>{{}, {1.0}, {1.0, 2.0}, {4, 4, 4, 4}, {1, 2, NAN}}) {
     const ShapiroWilk sw = shapiro_wilk(x);
     EXPECT_FALSE(sw.ok());
     EXPECT_TRUE(std::isnan(sw.W));
@@ -268,9 +272,7 @@ TEST(FSurvival, ThePapersFValues) {
 //   F_A = 49/(1/3) = 147, F_B = 25/(5/3) = 15, F_AB = 1/(1/3) = 3, all on (1, 3).
 //   Partial η²: 49/50, 25/30, 1/2. R's aov(... + Error(s/(A*B))) gives the same table, with
 //   p = 0.00120770247027, 0.0304662916622, 0.181690113816.
-RmData hand_data() {
-  return {{{3, 5}, {6, 10}}, {{2, 4}, {5, 7}}, {{4, 4}, {7, 9}}, {{3, 7}, {6, 10}}};
-}
+RmData hand_data() { return {{{3, 5}, {6, 10}}, {{2, 4}, {5, 7}}, {{4, 4}, {7, 9}}, {{3, 7}, {6, 10}}}; }
 
 TEST(RmAnova, HandWorkedTwoByTwo) {
   const RmAnova2 r = rm_anova_2way(hand_data());
@@ -308,8 +310,11 @@ TEST(RmAnova, MatchesRAovOnSixSubjectsAndOnThreeLevels) {
   EXPECT_NEAR(r.ab.p, 0.167410542121, 1e-10);
   EXPECT_EQ(r.a.df2, 5);
   // 3 × 2 levels, 5 subjects: df (2, 8), (1, 4), (2, 8).
-  const RmData a3b2 = {{{5, 7}, {6, 9}, {8, 12}}, {{4, 6}, {6, 7}, {7, 10}}, {{6, 6}, {5, 9}, {9, 13}},
-                       {{3, 5}, {4, 8}, {6, 9}}, {{5, 8}, {7, 8}, {8, 11}}};
+  const RmData a3b2 = {{{5, 7}, {6, 9}, {8, 12}},
+                       {{4, 6}, {6, 7}, {7, 10}},
+                       {{6, 6}, {5, 9}, {9, 13}},
+                       {{3, 5}, {4, 8}, {6, 9}},
+                       {{5, 8}, {7, 8}, {8, 11}}};
   const RmAnova2 q = rm_anova_2way(a3b2);
   EXPECT_NEAR(q.a.ss, 73.8666666667, 1e-9);
   EXPECT_NEAR(q.a.ss_error, 4.4666666667, 1e-9);
@@ -376,9 +381,9 @@ TEST(RmAnova, ZeroErrorTermIsInfiniteOrUndefinedNotACrash) {
 }
 
 TEST(RmAnova, RefusesIncompleteData) {
-  EXPECT_THROW(rm_anova_2way({{{1, 2}, {3, 4}}}), std::invalid_argument);                   // one subject
-  EXPECT_THROW(rm_anova_2way({{{1, 2}, {3, 4}}, {{1, 2}, {3}}}), std::invalid_argument);    // ragged
-  EXPECT_THROW(rm_anova_2way({{{1, 2}}, {{1, 2}}}), std::invalid_argument);                 // one level of A
+  EXPECT_THROW(rm_anova_2way({{{1, 2}, {3, 4}}}), std::invalid_argument);                      // one subject
+  EXPECT_THROW(rm_anova_2way({{{1, 2}, {3, 4}}, {{1, 2}, {3}}}), std::invalid_argument);       // ragged
+  EXPECT_THROW(rm_anova_2way({{{1, 2}}, {{1, 2}}}), std::invalid_argument);                    // one level of A
   EXPECT_THROW(rm_anova_2way({{{1, 2}, {3, NAN}}, {{1, 2}, {3, 4}}}), std::invalid_argument);  // not finite
 }
 
@@ -484,7 +489,8 @@ TEST(StudyStats, AveragesPerSubjectAndCondition) {
   ASSERT_TRUE(tau.anova);
   EXPECT_NEAR(tau.anova->a.F, wt.a.F, 1e-9 * wt.a.F);
   EXPECT_NEAR(tau.anova->b.F, wt.b.F, 1e-9 * wt.b.F);
-  EXPECT_NEAR(tau.cells[3].mean, (tau_mean(1, 1, 1) + tau_mean(2, 1, 1) + tau_mean(3, 1, 1) + tau_mean(4, 1, 1)) / 4, 1e-12);
+  EXPECT_NEAR(tau.cells[3].mean, (tau_mean(1, 1, 1) + tau_mean(2, 1, 1) + tau_mean(3, 1, 1) + tau_mean(4, 1, 1)) / 4,
+              1e-12);
 }
 
 TEST(StudyStats, CompletionTimeExcludesASubjectWithoutSuccessInACondition) {
@@ -580,10 +586,27 @@ TEST(StudyStats, WritesJsonAndMarkdownWithThePapersValues) {
 
   const std::string md = read_text(dir / "stats.md");
   EXPECT_EQ(md, render_markdown(s));
-  for (const char* want : {"| SW |", "| HN |", "F(1, 11) = 2.795", "0.001", "0.1227", "inconsistent", "F(1, 11) = 5.713",
-                           "0.036", "F(1, 11) = 5.474", "0.039", "F(1, 11) = 11.788", "0.006", "F(1, 11) = 25.933",
-                           "< 0.001", "105.42 ± 59.70", "+111 %", "+55.6 %", "excluded: subject 1", "F(1, 3) = ",
-                           "F(1, 2) = ", "partial η²"})
+  for (const char* want : {"| SW |",
+                           "| HN |",
+                           "F(1, 11) = 2.795",
+                           "0.001",
+                           "0.1227",
+                           "inconsistent",
+                           "F(1, 11) = 5.713",
+                           "0.036",
+                           "F(1, 11) = 5.474",
+                           "0.039",
+                           "F(1, 11) = 11.788",
+                           "0.006",
+                           "F(1, 11) = 25.933",
+                           "< 0.001",
+                           "105.42 ± 59.70",
+                           "+111 %",
+                           "+55.6 %",
+                           "excluded: subject 1",
+                           "F(1, 3) = ",
+                           "F(1, 2) = ",
+                           "partial η²"})
     EXPECT_NE(md.find(want), std::string::npos) << want;
   // Only the paper's feedback effect on success is inconsistent.
   std::size_t count = 0;

@@ -33,11 +33,11 @@ enum class Shape { Box, Cylinder, Sphere };
 // Contact and bulk properties of a named material (see materials() for the built-in table).
 struct Material {
   std::string name;
-  double friction = 0.5;            // Coulomb coefficient, combined with the other body's by product
+  double friction = 0.5;  // Coulomb coefficient, combined with the other body's by product
   double restitution = 0.0;
-  double contact_stiffness = 0.0;   // N/m; 0 = rigid contact (Bullet's default constraint)
-  double contact_damping = 0.0;     // N·s/m, used with contact_stiffness
-  double density = 1000.0;          // kg/m³, for objects without an explicit mass
+  double contact_stiffness = 0.0;  // N/m; 0 = rigid contact (Bullet's default constraint)
+  double contact_damping = 0.0;    // N·s/m, used with contact_stiffness
+  double density = 1000.0;         // kg/m³, for objects without an explicit mass
   std::array<double, 3> colour{0.7, 0.7, 0.7};
 };
 
@@ -65,10 +65,10 @@ struct SceneObject {
 
 // A scripted external force on a robot link (the paper's weights on link 4 and on the hand, Fig. 6).
 struct ScriptedForce {
-  std::string link;            // URDF link name
+  std::string link;              // URDF link name
   Eigen::Vector3d p_L{0, 0, 0};  // application point in the link's URDF frame, m
   Eigen::Vector3d f_B{0, 0, 0};  // force in B, N
-  double start_s = 0.0;        // active while start_s <= t < end_s (simulated time since configure)
+  double start_s = 0.0;          // active while start_s <= t < end_s (simulated time since configure)
   double end_s = 0.0;
   int line = 0;
 };
@@ -78,9 +78,9 @@ struct Scene {
   std::string name;
   std::string description;
   Eigen::Vector3d gravity_B{0, 0, -9.81};
-  SceneObject table;                     // static box named "table"; its top face is table_top_z()
-  std::vector<SceneObject> objects;      // obstacles and the target
-  std::string target = "ball";           // name of the object the task is about ("" = no task)
+  SceneObject table;                        // static box named "table"; its top face is table_top_z()
+  std::vector<SceneObject> objects;         // obstacles and the target
+  std::string target = "ball";              // name of the object the task is about ("" = no task)
   std::optional<std::array<double, 6>> q0;  // robot start pose, rad
   std::vector<ScriptedForce> forces;
 

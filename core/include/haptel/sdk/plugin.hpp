@@ -60,8 +60,12 @@ class Host {
   std::string out_dir() const { return host_ != nullptr && host_->out_dir ? host_->out_dir : ""; }
   uint64_t seed() const { return host_ != nullptr ? host_->seed : 0; }
   bool realtime() const { return host_ != nullptr && host_->realtime != 0; }
-  std::string config_dir() const { return has(offsetof(haptel_host, config_dir)) && host_->config_dir ? host_->config_dir : ""; }
-  std::string asset_dir() const { return has(offsetof(haptel_host, asset_dir)) && host_->asset_dir ? host_->asset_dir : ""; }
+  std::string config_dir() const {
+    return has(offsetof(haptel_host, config_dir)) && host_->config_dir ? host_->config_dir : "";
+  }
+  std::string asset_dir() const {
+    return has(offsetof(haptel_host, asset_dir)) && host_->asset_dir ? host_->asset_dir : "";
+  }
 
   // Resolves a path given in a parameter the way the runtime resolves the config's paths: absolute as
   // is; relative against the config's folder, then the asset folder. Throws ConfigError listing where
@@ -103,7 +107,8 @@ class Params {
     const std::string text = require(key);
     char* end = nullptr;
     const long long v = std::strtoll(text.c_str(), &end, 10);
-    if (end == text.c_str() || *end != '\0') throw ConfigError(std::string(key) + ": expected an integer, got '" + text + "'");
+    if (end == text.c_str() || *end != '\0')
+      throw ConfigError(std::string(key) + ": expected an integer, got '" + text + "'");
     return v;
   }
   bool boolean(std::string_view key) const {
@@ -134,7 +139,8 @@ class Params {
   static double parse_double(std::string_view key, const std::string& text) {
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0') throw ConfigError(std::string(key) + ": expected a number, got '" + text + "'");
+    if (end == text.c_str() || *end != '\0')
+      throw ConfigError(std::string(key) + ": expected a number, got '" + text + "'");
     return v;
   }
   std::span<const haptel_param_value> values_;
@@ -226,8 +232,8 @@ haptel_status guarded(PluginBase* self, F&& f) noexcept {
 }
 
 template <typename T, const char* Name>
-haptel_status create(const haptel_host* host, const haptel_param_value* params, uint32_t n, void** out,
-                     char* err, uint32_t err_len) noexcept {
+haptel_status create(const haptel_host* host, const haptel_param_value* params, uint32_t n, void** out, char* err,
+                     uint32_t err_len) noexcept {
   if (out == nullptr) return HAPTEL_E_INTERNAL;
   *out = nullptr;
   try {
@@ -357,9 +363,12 @@ const haptel_haptic_vtable* haptic_vtable() noexcept {
 
 template <typename T, const char* Name>
 const void* vtable_for() noexcept {
-  if constexpr (T::kind == HAPTEL_KIND_BACKEND) return backend_vtable<T, Name>();
-  else if constexpr (T::kind == HAPTEL_KIND_INPUT) return input_vtable<T, Name>();
-  else return haptic_vtable<T, Name>();
+  if constexpr (T::kind == HAPTEL_KIND_BACKEND)
+    return backend_vtable<T, Name>();
+  else if constexpr (T::kind == HAPTEL_KIND_INPUT)
+    return input_vtable<T, Name>();
+  else
+    return haptic_vtable<T, Name>();
 }
 
 #define HAPTEL_SDK_STR2(x) #x
@@ -402,12 +411,12 @@ S make_abi_struct() {
 }  // namespace haptel::sdk
 
 // Exports CLASS as the plug-in named NAME. One per shared library.
-#define HAPTEL_EXPORT_PLUGIN_(CLASS, NAME, VERSION)                                          \
-  namespace {                                                                                \
-  constexpr char haptel_plugin_name_[] = NAME;                                               \
-  }                                                                                          \
-  extern "C" HAPTEL_EXPORT const haptel_descriptor* haptel_plugin_entry(void) {              \
-    return ::haptel::sdk::detail::descriptor<CLASS, haptel_plugin_name_>(VERSION);           \
+#define HAPTEL_EXPORT_PLUGIN_(CLASS, NAME, VERSION)                                \
+  namespace {                                                                      \
+  constexpr char haptel_plugin_name_[] = NAME;                                     \
+  }                                                                                \
+  extern "C" HAPTEL_EXPORT const haptel_descriptor* haptel_plugin_entry(void) {    \
+    return ::haptel::sdk::detail::descriptor<CLASS, haptel_plugin_name_>(VERSION); \
   }
 
 #define HAPTEL_EXPORT_BACKEND(CLASS, NAME, VERSION) HAPTEL_EXPORT_PLUGIN_(CLASS, NAME, VERSION)

@@ -105,8 +105,7 @@ int armband_sim_start(armband_sim* s, const char* elf_path, int format_pin_level
   for (int i = 0; i < ARMBAND_SIM_N_MOTORS; ++i) {
     s->hooks[i].sim = s;
     s->hooks[i].motor = i;
-    avr_irq_t* pin =
-        avr_io_getirq(s->avr, AVR_IOCTL_IOPORT_GETIRQ(k_motor_pins[i].port), k_motor_pins[i].bit);
+    avr_irq_t* pin = avr_io_getirq(s->avr, AVR_IOCTL_IOPORT_GETIRQ(k_motor_pins[i].port), k_motor_pins[i].bit);
     if (!pin) {
       fprintf(stderr, "armband_sim: no IRQ for pin P%c%d\n", k_motor_pins[i].port, k_motor_pins[i].bit);
       return -1;

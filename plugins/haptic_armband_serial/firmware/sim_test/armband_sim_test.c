@@ -125,13 +125,12 @@ static void expect_motors(armband_sim* s, const uint8_t want[4], const char* wha
       const int ocr_model = nearest_ocr(want[i]);
       const double duty_model = (ocr_model + 1) / 256.0;
       regs_ok = (tccra & k_motor[i].com1) && armband_sim_reg(s, k_motor[i].ocr) == ocr_model;
-      check(
-          regs_ok && fabs(duty - duty_model) <= DUTY_TOL &&
-              fabs(duty - expected) <= DUTY_DESIGN_TOL + DUTY_TOL && fabs(period - PWM_PERIOD_CYCLES) < 1.0,
-          "%s: %s intensity %3u -> duty %.5f (v/255 %.5f, err %+.5f; timer model %.5f), period %.1f cycles = "
-          "%.1f Hz, OCR %u",
-          what, k_motor[i].name, want[i], duty, expected, duty - expected, duty_model, period,
-          period > 0 ? ARMBAND_SIM_F_CPU / period : 0.0, armband_sim_reg(s, k_motor[i].ocr));
+      check(regs_ok && fabs(duty - duty_model) <= DUTY_TOL && fabs(duty - expected) <= DUTY_DESIGN_TOL + DUTY_TOL &&
+                fabs(period - PWM_PERIOD_CYCLES) < 1.0,
+            "%s: %s intensity %3u -> duty %.5f (v/255 %.5f, err %+.5f; timer model %.5f), period %.1f cycles = "
+            "%.1f Hz, OCR %u",
+            what, k_motor[i].name, want[i], duty, expected, duty - expected, duty_model, period,
+            period > 0 ? ARMBAND_SIM_F_CPU / period : 0.0, armband_sim_reg(s, k_motor[i].ocr));
     }
   }
 }
@@ -166,8 +165,7 @@ static uint64_t send_and_settle(armband_sim* s, const uint8_t* bytes, unsigned n
 static unsigned best_u2x_ubrr(double baud) {
   unsigned best = 0;
   for (unsigned u = 1; u < 4096; ++u)
-    if (fabs(ARMBAND_SIM_F_CPU / (8.0 * (u + 1)) - baud) <
-        fabs(ARMBAND_SIM_F_CPU / (8.0 * (best + 1)) - baud))
+    if (fabs(ARMBAND_SIM_F_CPU / (8.0 * (u + 1)) - baud) < fabs(ARMBAND_SIM_F_CPU / (8.0 * (best + 1)) - baud))
       best = u;
   return best;
 }
@@ -185,8 +183,8 @@ static void test_uart_and_timer_setup(void) {
         (unsigned)ARMBAND_SIM_EXPECT_BAUD);
   check(armband_sim_reg(&s, REG_UCSR0C) == 0x06, "UART: UCSR0C=0x%02x is asynchronous 8N1 (0x06)",
         armband_sim_reg(&s, REG_UCSR0C));
-  check((armband_sim_reg(&s, REG_UCSR0B) & 0x90) == 0x90,
-        "UART: receiver and RX interrupt on (UCSR0B=0x%02x)", armband_sim_reg(&s, REG_UCSR0B));
+  check((armband_sim_reg(&s, REG_UCSR0B) & 0x90) == 0x90, "UART: receiver and RX interrupt on (UCSR0B=0x%02x)",
+        armband_sim_reg(&s, REG_UCSR0B));
   /* WGM = 3 (fast PWM, TOP 0xFF; WGMn2 in TCCRnB clear), CS = 2 (clk/8) on both timers. */
   check((armband_sim_reg(&s, REG_TCCR0A) & 3) == 3 && (armband_sim_reg(&s, REG_TCCR0B) & 0x0F) == 2 &&
             (armband_sim_reg(&s, REG_TCCR2A) & 3) == 3 && (armband_sim_reg(&s, REG_TCCR2B) & 0x0F) == 2,
@@ -374,13 +372,12 @@ static void test_timeout(void) {
   const double m1_off_ms = since_ms(s.pins[0].last_change, t_last);
   check(all_low(&s) && off_ms >= TIMEOUT_MS - PWM_PERIOD_CYCLES / 8000.0 && off_ms <= TIMEOUT_MS + 1.5 &&
             m1_off_ms >= TIMEOUT_MS && m1_off_ms <= TIMEOUT_MS + 1.5,
-        "timeout: every pin low %.3f ms after the last byte (m1, constant-high, fell at %.3f ms)", off_ms,
-        m1_off_ms);
+        "timeout: every pin low %.3f ms after the last byte (m1, constant-high, fell at %.3f ms)", off_ms, m1_off_ms);
   armband_sim_measure_begin(&s);
   armband_sim_run_ms(&s, 50.0);
-  check(all_low(&s) && armband_sim_edges(&s, 0) + armband_sim_edges(&s, 1) + armband_sim_edges(&s, 2) +
-                               armband_sim_edges(&s, 3) ==
-                           0,
+  check(all_low(&s) &&
+            armband_sim_edges(&s, 0) + armband_sim_edges(&s, 1) + armband_sim_edges(&s, 2) + armband_sim_edges(&s, 3) ==
+                0,
         "timeout: pins stay low afterwards (no edge in 50 ms)");
 
   /* Packets at the host's longest period keep the motors on; the timeout counts from the last one. */
@@ -393,8 +390,7 @@ static void test_timeout(void) {
       armband_sim_run_until_cycle(&s, t_last + 400u * ms);
     }
   }
-  check(motors_active_before(&s, t_last + 4995u * ms / 10u, want),
-        "keep-alive: on 499.5 ms after the last packet");
+  check(motors_active_before(&s, t_last + 4995u * ms / 10u, want), "keep-alive: on 499.5 ms after the last packet");
   armband_sim_run_until_cycle(&s, t_last + 503u * ms);
   off_ms = since_ms(s.pins[0].last_change, t_last);
   check(all_low(&s) && off_ms >= TIMEOUT_MS && off_ms <= TIMEOUT_MS + 1.5,
@@ -413,8 +409,7 @@ static void test_timeout(void) {
   armband_sim_run_until_cycle(&s, t_last + 503u * ms);
   off_ms = since_ms(s.pins[0].last_change, t_last);
   check(all_low(&s) && off_ms >= TIMEOUT_MS && off_ms <= TIMEOUT_MS + 1.5,
-        "bad-CRC packets at 200 and 400 ms do not extend it: off %.3f ms after the last valid packet",
-        off_ms);
+        "bad-CRC packets at 200 and 400 ms do not extend it: off %.3f ms after the last valid packet", off_ms);
 
   /* A valid packet after the timeout switches the motors on again. */
   send_and_settle(&s, pkt, 7);

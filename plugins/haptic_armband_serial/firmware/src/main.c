@@ -65,8 +65,7 @@ int main(void) {
     uart_rx_entry e;
     wdt_reset();
     while (uart_rx_pop(&e)) {
-      if (armband_parser_feed(&parser, e.byte, e.error, e.t_us, motors))
-        apply_packet(motors, parser.packet_us);
+      if (armband_parser_feed(&parser, e.byte, e.error, e.t_us, motors)) apply_packet(motors, parser.packet_us);
     }
     /* "now" is read with the queue seen empty in the same critical section, so every byte that arrived
      * before it has been fed: the paper idle rule is judged on complete information. */

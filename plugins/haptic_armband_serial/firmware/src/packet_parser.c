@@ -62,8 +62,7 @@ static void drop_false_start(armband_parser* p) {
   p->len = (uint8_t)(p->len - from);
 }
 
-static uint8_t feed_framed(armband_parser* p, uint8_t byte, uint32_t t_us,
-                           uint8_t motors[HAPTEL_ARMBAND_N_MOTORS]) {
+static uint8_t feed_framed(armband_parser* p, uint8_t byte, uint32_t t_us, uint8_t motors[HAPTEL_ARMBAND_N_MOTORS]) {
   uint8_t i;
   p->last_byte_us = t_us;
   if (p->len == 0 && byte != HAPTEL_ARMBAND_START) return 0; /* hunting for a start byte */
