@@ -6,13 +6,10 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.h' '*.c')
 if [ "${1:-}" = "--check" ]; then
-  bad=0
-  for f in "${files[@]}"; do
-    if ! clang-format --dry-run -Werror "$f" >/dev/null 2>&1; then
-      echo "not formatted: $f"
-      bad=1
-    fi
-  done
-  exit "$bad"
+  if ! out="$(clang-format --dry-run -Werror "${files[@]}" 2>&1)"; then
+    grep -o '^[^:]*:[0-9]*:[0-9]*: error' <<<"$out" | cut -d: -f1 | sort -u | sed 's/^/not formatted: /'
+    exit 1
+  fi
+  exit 0
 fi
 clang-format -i "${files[@]}"

@@ -25,3 +25,9 @@ target_compile_definitions(test_readme_paths PRIVATE HAPTEL_SOURCE_DIR="${PROJEC
 haptel_add_test(test_fig6_trial SOURCES test_fig6_trial.cpp LIBRARIES haptel_test_support ${OpenCV_LIBS})
 add_dependencies(test_fig6_trial haptel bullet_backend haptic_virtual haptel_input_recorded)
 target_compile_definitions(test_fig6_trial PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>" HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Every C/C++ source git tracks is formatted with the tree's .clang-format (cmake/format.sh).
+find_program(HAPTEL_CLANG_FORMAT clang-format)
+if(HAPTEL_CLANG_FORMAT AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  add_test(NAME source_format COMMAND bash cmake/format.sh --check WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
