@@ -140,10 +140,15 @@ void RtdeClient::connect() {
       request(rtde::setup_outputs(protocol_, frequency_hz_, out_names), rtde::kSetupOutputs), protocol_ >= 2);
   try {
     outputs_ = rtde::Recipe(out_names, out_reply.types, output_types());
-  } catch (const rtde::ProtocolError& e) {
-    throw rtde::ProtocolError(
+  } catch (const rtde::RecipeError& e) {
+    // Registers from 24 exist from PolyScope 3.9 / 5.3 on: say so when it is one of them the controller lacks.
+    const bool upper_register = e.kind == rtde::RecipeError::Kind::NotFound && register_base_ >= 24 &&
+                                e.field.find("_register_") != std::string::npos;
+    throw RtdeConfigError(
         where + " output recipe: " + e.what() +
-        (register_base_ >= 24 ? " (registers 24..47 need PolyScope >= 3.9 / 5.3; try register_base: 0)" : ""));
+        (upper_register ? " (registers 24..47 need PolyScope >= 3.9 / 5.3; try register_base: 0)" : ""));
+  } catch (const rtde::ProtocolError& e) {
+    throw rtde::ProtocolError(where + " output recipe: " + e.what());
   }
   output_id_ = out_reply.recipe_id;
 
@@ -152,6 +157,8 @@ void RtdeClient::connect() {
   const auto in_reply = rtde::parse_setup_reply(request(rtde::setup_inputs(in_names), rtde::kSetupInputs), true);
   try {
     (void)rtde::Recipe(in_names, in_reply.types, input_types());
+  } catch (const rtde::RecipeError& e) {
+    throw RtdeConfigError(where + " input recipe: " + e.what());
   } catch (const rtde::ProtocolError& e) {
     throw rtde::ProtocolError(where + " input recipe: " + e.what());
   }

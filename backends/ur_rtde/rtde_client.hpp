@@ -57,7 +57,8 @@ class RtdeClient {
   ~RtdeClient();
 
   // Connects and runs the handshake through START. Throws net::NetError (socket), rtde::ProtocolError (an
-  // unexpected reply, NOT_FOUND, IN_USE) or RtdeConfigError.
+  // unexpected reply) or RtdeConfigError (a setting or a recipe field the controller refuses: NOT_FOUND,
+  // IN_USE, another type).
   void connect();
   bool connected() const { return fd_.valid() && !broken_; }
 

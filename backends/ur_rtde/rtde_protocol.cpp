@@ -152,15 +152,21 @@ Recipe::Recipe(const std::vector<std::string>& names, const std::vector<std::str
                         std::to_string(names.size()) + " names");
   for (std::size_t i = 0; i < names.size(); ++i) {
     const std::string& t = types[i];
-    if (t == "NOT_FOUND") throw ProtocolError("the controller does not know RTDE field '" + names[i] + "' (NOT_FOUND)");
+    using Kind = RecipeError::Kind;
+    if (t == "NOT_FOUND")
+      throw RecipeError(Kind::NotFound, names[i],
+                        "the controller does not know RTDE field '" + names[i] + "' (NOT_FOUND)");
     if (t == "IN_USE")
-      throw ProtocolError("RTDE input '" + names[i] +
-                          "' is IN_USE: another RTDE client (a ROS driver, ur_rtde, a fieldbus) owns it");
+      throw RecipeError(
+          Kind::InUse, names[i],
+          "RTDE input '" + names[i] + "' is IN_USE: another RTDE client (a ROS driver, ur_rtde, a fieldbus) owns it");
     const std::size_t size = type_size(t);
     if (size == 0)
-      throw ProtocolError("RTDE field '" + names[i] + "' has type '" + t + "', which this client cannot decode");
+      throw RecipeError(Kind::WrongType, names[i],
+                        "RTDE field '" + names[i] + "' has type '" + t + "', which this client cannot decode");
     if (!expected.empty() && expected[i] != t)
-      throw ProtocolError("RTDE field '" + names[i] + "' has type " + t + ", expected " + expected[i]);
+      throw RecipeError(Kind::WrongType, names[i],
+                        "RTDE field '" + names[i] + "' has type " + t + ", expected " + expected[i]);
     fields_.push_back({names[i], t, bytes_, size});
     bytes_ += size;
   }

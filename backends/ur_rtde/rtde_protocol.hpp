@@ -23,6 +23,16 @@ struct ProtocolError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The controller refused one field of a recipe: it does not have it (NOT_FOUND: another controller
+// version, a register range it lacks), another client owns it (IN_USE), or its type is not the one this
+// client reads. A configuration problem of the set-up, not a broken connection.
+struct RecipeError : ProtocolError {
+  enum class Kind { NotFound, InUse, WrongType };
+  RecipeError(Kind k, std::string f, const std::string& what) : ProtocolError(what), kind(k), field(std::move(f)) {}
+  Kind kind;
+  std::string field;
+};
+
 enum PackageType : uint8_t {
   kRequestProtocolVersion = 'V',  // 86
   kGetUrcontrolVersion = 'v',     // 118

@@ -302,6 +302,7 @@ struct RtdeEmulator::Impl {
   void error(const std::string& e) { snap.protocol_errors.push_back(e); }
 
   std::string output_type(const std::string& n) const {
+    if (auto it = opt.answer_type.find(n); it != opt.answer_type.end()) return it->second;
     static const std::map<std::string, std::string> kTypes = {
         {"timestamp", "DOUBLE"},         {"actual_q", "VECTOR6D"},        {"actual_qd", "VECTOR6D"},
         {"actual_current", "VECTOR6D"},  {"target_q", "VECTOR6D"},        {"target_qd", "VECTOR6D"},

@@ -14,6 +14,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -25,8 +26,9 @@ struct RtdeEmulatorOptions {
   uint32_t major = 3, minor = 15, bugfix = 7, build = 106331;  // a CB3 UR5 (125 Hz, registers 0..47)
   bool accept_v2 = true;                                       // false: refuses version 2, accepts 1
   uint8_t output_recipe_id = 1;
-  uint8_t first_input_recipe_id = 3;  // not 1, so a client that assumes ids is caught
-  std::vector<std::string> in_use;    // input names another client owns: answered IN_USE
+  uint8_t first_input_recipe_id = 3;               // not 1, so a client that assumes ids is caught
+  std::vector<std::string> in_use;                 // input names another client owns: answered IN_USE
+  std::map<std::string, std::string> answer_type;  // field -> the type answered for it instead of its own
   std::array<double, 6> q0{0.1, -1.5, 1.4, -1.2, -1.57, 0.3};
   std::array<double, 6> current_A{0.25, -1.5, 0.75, 0.125, -0.0625, 0.03125};
   double boot_time_s = 4321.0;  // the first package's timestamp

@@ -451,9 +451,20 @@ TEST(UrRtdePlugin, InUseRegisterIsRefusedWithTheReason) {
   o.in_use = {"input_int_register_24"};
   RtdeEmulator emu(o);
   UrRtdePlugin p(params_for(emu));
-  EXPECT_EQ(p.configure(), HAPTEL_E_IO);
+  EXPECT_EQ(p.configure(), HAPTEL_E_CONFIG);  // the set-up's problem (exit 2), not a broken link
   EXPECT_NE(p.error().find("input_int_register_24"), std::string::npos) << p.error();
   EXPECT_NE(p.error().find("IN_USE"), std::string::npos) << p.error();
+  EXPECT_EQ(p.error().find("PolyScope"), std::string::npos) << p.error();
+}
+
+TEST(UrRtdePlugin, AFieldOfAnotherTypeIsAConfigurationErrorWithoutTheRegisterHint) {
+  RtdeEmulatorOptions o;
+  o.answer_type = {{"timestamp", "UINT64"}};  // registers from 24 exist on this controller
+  RtdeEmulator emu(o);
+  UrRtdePlugin p(params_for(emu));
+  EXPECT_EQ(p.configure(), HAPTEL_E_CONFIG);
+  EXPECT_NE(p.error().find("'timestamp' has type UINT64, expected DOUBLE"), std::string::npos) << p.error();
+  EXPECT_EQ(p.error().find("PolyScope"), std::string::npos) << p.error();
 }
 
 TEST(UrRtdePlugin, OldControllerUsesRegistersFromZero) {
@@ -470,7 +481,7 @@ TEST(UrRtdePlugin, OldControllerUsesRegistersFromZero) {
 
   RtdeEmulator emu2(o);
   UrRtdePlugin forced(params_for(emu2, {{"register_base", "24"}}));
-  EXPECT_EQ(forced.configure(), HAPTEL_E_IO);
+  EXPECT_EQ(forced.configure(), HAPTEL_E_CONFIG);
   EXPECT_NE(forced.error().find("NOT_FOUND"), std::string::npos) << forced.error();
   EXPECT_NE(forced.error().find("register_base: 0"), std::string::npos) << forced.error();
 }
