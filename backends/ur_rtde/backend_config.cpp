@@ -40,6 +40,10 @@ constexpr haptel_param_spec kParams[] = {
      "sensor mounting: roll,pitch,yaw (URDF rpy) of the ATI sensor's own frame in the model's S; w_S = R(rpy)·w_ATI"},
     {"ft_timeout_s", HAPTEL_PARAM_NUMBER, "s", "0.1",
      "read_state returns E_TIMEOUT when the newest Net F/T record is older than this"},
+    {"ft_link_error_hold_s", HAPTEL_PARAM_NUMBER, "s", "0.05",
+     "records whose status has only the network/RDT communication bits are skipped; longer than this, a fault"},
+    {"ft_reset_latch", HAPTEL_PARAM_BOOL, "", "true",
+     "reset the box's latched threshold monitor (status 0x80010000) with RDT command 0x0041, at most once a second"},
 };
 
 uint16_t port(const sdk::Params& p, const char* key) {
@@ -114,6 +118,8 @@ BackendConfig parse_config(const sdk::Params& p) {
     if (!std::isfinite(v)) throw sdk::ConfigError("ft_rpy: expected finite angles, got " + p.string("ft_rpy"));
   c.netft.R_S_A = rotation_rpy(rpy[0], rpy[1], rpy[2]);
   c.ft_timeout_s = positive(p, "ft_timeout_s");
+  c.netft.link_error_hold_s = positive(p, "ft_link_error_hold_s");
+  c.netft.reset_latch = p.boolean("ft_reset_latch");
   return c;
 }
 

@@ -84,6 +84,46 @@ void NetftClient::run() {
   }
 }
 
+bool NetftClient::accept_status(uint32_t status, int64_t rx_ns) {
+  using netft::StatusClass;
+  const StatusClass c = netft::classify_status(status);
+  if (c != StatusClass::kLinkError && link_error_since_ns_ >= 0) {
+    log_(HAPTEL_LOG_WARN, "Net F/T: a link error passed after " +
+                              std::to_string(static_cast<double>(rx_ns - link_error_since_ns_) * 1e-9) + " s; " +
+                              std::to_string(link_error_records_.load()) + " records skipped in total");
+    link_error_since_ns_ = -1;
+  }
+  switch (c) {
+    case StatusClass::kHealthy:
+      return true;
+    case StatusClass::kMonitorLatched:
+      if (!warned_status_)
+        log_(HAPTEL_LOG_WARN,
+             "Net F/T status " + netft::describe_status(status) + " (a threshold configured in the box fired)");
+      warned_status_ = true;
+      if (config_.reset_latch && (last_latch_reset_ns_ < 0 || rx_ns - last_latch_reset_ns_ >= 1'000'000'000)) {
+        send_command(netft::kResetThreshold);
+        last_latch_reset_ns_ = rx_ns;
+        ++latch_resets_;
+        log_(HAPTEL_LOG_INFO, "Net F/T: threshold latch reset (RDT command 0x0041)");
+      }
+      return true;  // the monitor says nothing against the reading
+    case StatusClass::kLinkError:
+      ++link_error_records_;
+      if (link_error_since_ns_ < 0) link_error_since_ns_ = rx_ns;
+      if (rx_ns - link_error_since_ns_ < to_ns(config_.link_error_hold_s)) return false;
+      break;  // it persists: a fault
+    case StatusClass::kFault:
+      break;
+  }
+  uint32_t expected = 0;
+  if (fault_status_.compare_exchange_strong(expected, status))
+    log_(HAPTEL_LOG_ERROR,
+         "Net F/T status " + netft::describe_status(status) +
+             (c == StatusClass::kLinkError ? " for " + std::to_string(config_.link_error_hold_s) + " s" : ""));
+  return true;  // kept as the latest, so what the box said is what is reported
+}
+
 void NetftClient::handle_datagram(const uint8_t* data, std::size_t n, int64_t rx_ns) {
   if (n == 0 || n % netft::kRecordSize != 0) {
     if (!warned_size_)
@@ -107,17 +147,7 @@ void NetftClient::handle_datagram(const uint8_t* data, std::size_t n, int64_t rx
       pending_lost_ = 0;
       last_loss_log_ns_ = rx_ns;
     }
-    if (r.status != 0) {
-      if (netft::status_is_fault(r.status)) {
-        uint32_t expected = 0;
-        if (fault_status_.compare_exchange_strong(expected, r.status))
-          log_(HAPTEL_LOG_ERROR, "Net F/T status " + netft::describe_status(r.status));
-      } else if (!warned_status_) {
-        warned_status_ = true;
-        log_(HAPTEL_LOG_WARN,
-             "Net F/T status " + netft::describe_status(r.status) + " (a threshold configured in the box fired)");
-      }
-    }
+    if (!accept_status(r.status, rx_ns)) continue;
     const auto w_A = netft::wrench_SI(r, config_.calibration);
     NetftSample s;
     s.valid = true;

@@ -25,6 +25,9 @@ struct NetftConfig {
   std::array<double, 9> R_S_A{1, 0, 0, 0, 1, 0, 0, 0, 1};
   double retry_start_s = 0.1;    // before the first record: re-send the start command this often
   double restart_after_s = 1.0;  // once streaming: silence this long re-sends it (box rebooted, stream taken)
+  // A link error (network / RDT bits) that lasts this long is a fault; shorter ones skip their records.
+  double link_error_hold_s = 0.05;
+  bool reset_latch = true;  // reset a latched threshold monitor (RDT command 0x0041), at most once a second
 };
 
 struct NetftSample {
@@ -49,14 +52,20 @@ class NetftClient {
   // Waits until the first record arrives; false on timeout.
   bool wait_first(double timeout_s);
   NetftSample latest() const;
-  // The first status word that was a fault (latched), 0 while healthy.
+  // The first status word that was a fault, or a link error that outlasted link_error_hold_s (latched);
+  // 0 while healthy.
   uint32_t fault_status() const { return fault_status_.load(); }
   uint64_t lost_total() const { return lost_total_.load(); }
+  // Records skipped for a passing link error; threshold-latch resets sent.
+  uint64_t link_error_records() const { return link_error_records_.load(); }
+  uint64_t latch_resets() const { return latch_resets_.load(); }
 
  private:
   void run();
   void send_command(uint16_t command);
   void handle_datagram(const uint8_t* data, std::size_t n, int64_t rx_ns);
+  // Whether the record's reading can be used, acting on its status word (latching, resetting, counting).
+  bool accept_status(uint32_t status, int64_t rx_ns);
 
   NetftConfig config_;
   Log log_;
@@ -68,6 +77,9 @@ class NetftClient {
   netft::SequenceTracker tracker_;  // receive thread only
   std::atomic<uint32_t> fault_status_{0};
   std::atomic<uint64_t> lost_total_{0};
+  std::atomic<uint64_t> link_error_records_{0}, latch_resets_{0};
+  int64_t link_error_since_ns_ = -1;  // receive thread only: the first record of the current link error
+  int64_t last_latch_reset_ns_ = -1;
   bool warned_status_ = false, warned_size_ = false;
   uint64_t pending_lost_ = 0;
   int64_t last_loss_log_ns_ = 0;

@@ -46,7 +46,19 @@ SequenceTracker::Verdict SequenceTracker::update(uint32_t seq, uint32_t* lost) {
   return Verdict::kGap;
 }
 
-bool status_is_fault(uint32_t status) { return status != 0 && status != 0x80010000u; }
+StatusClass classify_status(uint32_t status) {
+  constexpr uint32_t kSummary = 0x80000000u, kMonitor = 0x00010000u;
+  constexpr uint32_t kLinkBits = 0x00400000u | 0x00100000u;  // network, RDT communication
+  if (status == 0) return StatusClass::kHealthy;
+  if (status == (kSummary | kMonitor)) return StatusClass::kMonitorLatched;
+  if ((status & ~kSummary & ~kLinkBits) == 0 && (status & kLinkBits) != 0) return StatusClass::kLinkError;
+  return StatusClass::kFault;
+}
+
+bool status_is_fault(uint32_t status) {
+  const StatusClass c = classify_status(status);
+  return c == StatusClass::kLinkError || c == StatusClass::kFault;
+}
 
 std::string describe_status(uint32_t status) {
   static const struct {

@@ -52,8 +52,17 @@ class SequenceTracker {
   uint64_t lost_total_ = 0, stale_total_ = 0;
 };
 
-// netft-cpp's rule: 0 is healthy, exactly 0x80010000 (error summary + "monitor condition latched", i.e. a
-// threshold the user configured fired) is a warning, anything else an error.
+// What a record's status word asks of the client (protocols.md §2.3).
+enum class StatusClass {
+  kHealthy,         // 0
+  kMonitorLatched,  // exactly 0x80010000 (netft-cpp's only warning): a threshold the user configured in the
+                    // box fired and latched; the reading is valid; command 0x0041 resets the latch
+  kLinkError,       // only the network / RDT communication bits (with the summary): this record's reading is
+                    // not trusted; a passing disturbance when healthy records follow
+  kFault,           // anything else (saturation, A/D, board, CPU): the reading is invalid until a person acts
+};
+StatusClass classify_status(uint32_t status);
+// A status the reading cannot be used with (kLinkError or kFault).
 bool status_is_fault(uint32_t status);
 // "0x80020000: error summary, transducer saturation / A/D error" (the bits protocols.md §2.3 lists).
 std::string describe_status(uint32_t status);

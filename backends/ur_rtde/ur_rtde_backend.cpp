@@ -37,6 +37,10 @@ class UrRtdeBackend final : public sdk::Backend {
   UrRtdeBackend(const sdk::Host& host, const sdk::Params& p) : host_(host), cfg_(parse_config(p)) {}
   ~UrRtdeBackend() override {
     stop();
+    if (ft_)
+      host_.info("Net F/T: " + std::to_string(ft_->lost_total()) + " records lost, " +
+                 std::to_string(ft_->link_error_records()) + " skipped for a passing link error, " +
+                 std::to_string(ft_->latch_resets()) + " threshold latch resets");
     ft_.reset();    // "stop streaming", thread joined
     rtde_.reset();  // PAUSE, socket closed
   }

@@ -90,7 +90,10 @@ void NetftEmulator::run() {
           next_seq_ = opt_.first_rdt_sequence;
         } else if (command == 0x0000) {
           snap_.streaming = false;
-        } else if (command != 0x0042 && command != 0x0041) {
+        } else if (command == 0x0041) {
+          ++snap_.latch_resets;  // the threshold monitor's latch: its bit (and the summary's) clears
+          if (status_ == 0x80010000u) status_ = 0;
+        } else if (command != 0x0042) {
           snap_.protocol_errors.push_back("unsupported RDT command " + std::to_string(command));
         }
       } else if (n > 0) {

@@ -1,7 +1,8 @@
 // An ATI Net F/T box on 127.0.0.1 for tests: RDT over UDP (the 8-byte request, 36-byte records streamed
 // to whoever sent the last start command, rdt_sequence +1 per record of a request) and the web server's
 // /netftapi2.xml (cfgcpf, cfgcpt, scfgfu, scfgtu). Faults to inject: a gap in rdt_sequence, a status
-// word, silence. Independent of the backend's codec.
+// word (command 0x0041 clears a latched threshold monitor, 0x80010000), silence. Independent of the
+// backend's codec.
 #pragma once
 
 #include <array>
@@ -28,6 +29,7 @@ struct NetftSnapshot {
   uint64_t records_sent = 0;
   uint32_t last_rdt_sequence = 0;
   bool streaming = false;
+  int latch_resets = 0;  // 0x0041 commands received
   int http_requests = 0;
   std::string last_http_request_line;
 };

@@ -148,7 +148,7 @@ TEST(UrRtdeNetft, StatusFaultStopsTheReadsWithTheDecodedReason) {
   EXPECT_NE(p.error().find("saturation"), std::string::npos) << p.error();
 }
 
-TEST(UrRtdeNetft, MonitorConditionIsOnlyAWarning) {
+TEST(UrRtdeNetft, MonitorConditionIsOnlyAWarningAndItsLatchIsReset) {
   RtdeEmulator robot;
   NetftEmulator box;
   UrRtdePlugin p(params_for(robot, box));
@@ -156,7 +156,41 @@ TEST(UrRtdeNetft, MonitorConditionIsOnlyAWarning) {
   box.set_status(0x80010000u);
   for (int i = 0; i < 60 && !p.logged("monitor condition"); ++i) p.read_ok();
   EXPECT_TRUE(p.logged("monitor condition"));
+  ASSERT_TRUE(box.wait_for([](const NetftSnapshot& s) { return s.latch_resets == 1; }, 2.0));
+  EXPECT_TRUE(p.logged("threshold latch reset (RDT command 0x0041)"));
   p.read_ok();
+}
+
+TEST(UrRtdeNetft, ALatchIsLeftAloneWhenTold) {
+  RtdeEmulator robot;
+  NetftEmulator box;
+  UrRtdePlugin p(params_for(robot, box, {{"ft_reset_latch", "false"}}));
+  ASSERT_EQ(p.configure(), HAPTEL_OK) << p.error();
+  box.set_status(0x80010000u);
+  for (int i = 0; i < 60 && !p.logged("monitor condition"); ++i) p.read_ok();
+  for (int i = 0; i < 20; ++i) p.read_ok();
+  EXPECT_EQ(box.snapshot().latch_resets, 0);
+}
+
+TEST(UrRtdeNetft, APassingLinkErrorSkipsItsRecordsAndALastingOneIsAFault) {
+  RtdeEmulator robot;
+  NetftEmulator box;  // 1 kHz
+  UrRtdePlugin p(params_for(robot, box, {{"ft_link_error_hold_s", "0.2"}, {"ft_timeout_s", "0.5"}}));
+  ASSERT_EQ(p.configure(), HAPTEL_OK) << p.error();
+  p.read_ok();
+  box.set_status(0x80100000u);  // RDT communication error, ~30 ms
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  box.set_status(0);
+  for (int i = 0; i < 60 && !p.logged("a link error passed"); ++i) p.read_ok();
+  EXPECT_TRUE(p.logged("a link error passed"));
+  for (int i = 0; i < 10; ++i) p.read_ok();  // still running
+
+  box.set_status(0x80100000u);  // and now it stays
+  haptel_robot_state s{};
+  haptel_status st = HAPTEL_OK;
+  for (int i = 0; i < 200 && st == HAPTEL_OK; ++i) st = p.read(s);
+  EXPECT_EQ(st, HAPTEL_E_FAULT);
+  EXPECT_NE(p.error().find("RDT communication error"), std::string::npos) << p.error();
 }
 
 TEST(UrRtdeNetft, SilentSensorIsATimeout) {

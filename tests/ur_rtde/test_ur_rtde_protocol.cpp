@@ -264,6 +264,17 @@ TEST(NetftWire, SequenceTrackerCountsGapsAcrossTheWrap) {
   EXPECT_EQ(lost, 3u);  // 0xFFFFFFFF, 0, 1
 }
 
+TEST(NetftWire, StatusWordClasses) {
+  using netft::StatusClass;
+  EXPECT_EQ(netft::classify_status(0), StatusClass::kHealthy);
+  EXPECT_EQ(netft::classify_status(0x80010000u), StatusClass::kMonitorLatched);
+  EXPECT_EQ(netft::classify_status(0x80100000u), StatusClass::kLinkError);
+  EXPECT_EQ(netft::classify_status(0x80500000u), StatusClass::kLinkError);  // network and RDT
+  EXPECT_EQ(netft::classify_status(0x80120000u), StatusClass::kFault);      // a link error and saturation
+  EXPECT_EQ(netft::classify_status(0x80030000u), StatusClass::kFault);      // monitor and saturation
+  EXPECT_EQ(netft::classify_status(0x80000000u), StatusClass::kFault);      // the summary alone: unknown cause
+}
+
 TEST(NetftWire, StatusWord) {
   EXPECT_FALSE(netft::status_is_fault(0));
   EXPECT_FALSE(netft::status_is_fault(0x80010000u));  // monitor condition only: a warning
