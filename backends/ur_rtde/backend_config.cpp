@@ -10,6 +10,8 @@ constexpr haptel_param_spec kParams[] = {
     {"rtde_port", HAPTEL_PARAM_INT, "", "30004", "RTDE port"},
     {"script_port", HAPTEL_PARAM_INT, "", "30002",
      "port the URScript control program is sent to (30001 primary, 30002 secondary, 30003 realtime)"},
+    {"dashboard_port", HAPTEL_PARAM_INT, "", "29999",
+     "dashboard server: before sending the program, an e-Series robot must say it is in Remote Control mode"},
     {"rtde_protocol", HAPTEL_PARAM_INT, "", "2",
      "highest RTDE protocol version to ask for (2; falls back to 1 when refused)"},
     {"frequency_hz", HAPTEL_PARAM_NUMBER, "Hz", "0",
@@ -83,6 +85,7 @@ BackendConfig parse_config(const sdk::Params& p) {
   if (c.rtde.host.empty()) throw sdk::ConfigError("host: expected the robot controller's IP address, got \"\"");
   c.rtde.port = port(p, "rtde_port");
   c.script_port = port(p, "script_port");
+  c.dashboard_port = port(p, "dashboard_port");
   const int64_t proto = p.integer("rtde_protocol");
   if (proto != 1 && proto != 2) throw sdk::ConfigError("rtde_protocol: expected 1 or 2, got " + std::to_string(proto));
   c.rtde.protocol = static_cast<int>(proto);

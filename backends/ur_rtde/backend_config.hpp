@@ -14,6 +14,7 @@ namespace haptel::ur_rtde {
 struct BackendConfig {
   RtdeClientConfig rtde;
   uint16_t script_port = 30002;
+  uint16_t dashboard_port = 29999;
   double read_timeout_s = 0.1;      // read_state: no data package this long -> E_TIMEOUT
   double activate_timeout_s = 3.0;  // activate: the control program must report ready within this
   double watchdog_s = 0.05;         // the control program stops itself when no command came for this long

@@ -20,6 +20,7 @@
 
 #include "backend_config.hpp"
 #include "control_script.hpp"
+#include "dashboard.hpp"
 #include "haptel/sdk/plugin.hpp"
 #include "net.hpp"
 #include "netft_client.hpp"
@@ -78,6 +79,8 @@ class UrRtdeBackend final : public sdk::Backend {
       return fail(HAPTEL_E_FAULT, "cannot activate: robot mode " + std::to_string(last_.robot_mode) + " (" +
                                       robot_mode_name(last_.robot_mode) +
                                       "); power the arm on and release the brakes first");
+
+    if (const haptel_status st = check_remote_control(); st != HAPTEL_OK) return st;
 
     // A fresh session id: the program ignores register values that do not carry it (an earlier run's).
     session_ = static_cast<int32_t>((net::monotonic_ns() / 1000) % 2000000000) + 1;
@@ -261,6 +264,27 @@ class UrRtdeBackend final : public sdk::Backend {
   }
 
  private:
+  // An e-Series controller ignores a program from the network unless the pendant is in Remote Control mode:
+  // ask its dashboard server first, and say so. A CB3 has no such mode. A dashboard that cannot be asked
+  // only costs the clear message (the ready timeout still catches an ignored program).
+  haptel_status check_remote_control() {
+    if (!rtde_->controller().e_series()) return HAPTEL_OK;
+    const std::string where = cfg_.rtde.host + ":" + std::to_string(cfg_.dashboard_port);
+    try {
+      const std::string reply =
+          dashboard_query(cfg_.rtde.host, cfg_.dashboard_port, "is in remote control", cfg_.rtde.connect_timeout_s);
+      const RemoteControl rc = parse_remote_control(reply);
+      if (rc == RemoteControl::kOff)
+        return fail(HAPTEL_E_STATE, "cannot activate: the robot is in Local Control mode (dashboard server " + where +
+                                        " says so); switch the teach pendant to Remote Control");
+      if (rc == RemoteControl::kUnknown)
+        host_.warn("dashboard server " + where + " answered '" + reply + "' to 'is in remote control'");
+    } catch (const std::exception& e) {
+      host_.warn(std::string("could not ask whether the robot is in Remote Control mode: ") + e.what());
+    }
+    return HAPTEL_OK;
+  }
+
   // Connects RTDE and the Net F/T box; the first data package must arrive.
   haptel_status connect() {
     auto log = [h = host_](int level, const std::string& m) { h.log(static_cast<haptel_log_level>(level), m); };

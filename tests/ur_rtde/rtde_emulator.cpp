@@ -243,7 +243,7 @@ std::map<std::string, double> top_level_constants(const std::string& text) {
 
 struct RtdeEmulator::Impl {
   RtdeEmulatorOptions opt;
-  int rtde_listen = -1, script_listen = -1;
+  int rtde_listen = -1, script_listen = -1, dashboard_listen = -1;
   // one RTDE client at a time
   int client = -1;
   std::vector<uint8_t> rx;
@@ -265,6 +265,7 @@ struct RtdeEmulator::Impl {
     std::string text;
   };
   std::vector<ScriptConn> script_clients;
+  std::vector<ScriptConn> dashboard_clients;
 
   // robot
   std::array<double, 6> q{}, qd{}, target{}, current{};
@@ -574,6 +575,33 @@ struct RtdeEmulator::Impl {
     }
   }
 
+  // The dashboard server (port 29999): a welcome line, then one reply line per command line. Only what
+  // a driver asks before sending a program; an e-Series answers "is in remote control", a CB3 has no
+  // such command.
+  std::string dashboard_reply(const std::string& command) const {
+    if (command == "is in remote control" && opt.major >= 5) return opt.remote_control ? "true" : "false";
+    if (command == "robotmode") return "Robotmode: " + std::string(robot_mode == 7 ? "RUNNING" : "IDLE");
+    return "could not understand: '" + command + "'";
+  }
+  void read_dashboard(ScriptConn& dc) {
+    char buf[1024];
+    const ssize_t k = ::recv(dc.fd, buf, sizeof buf, MSG_DONTWAIT);
+    if (k <= 0) {
+      if (k < 0 && (errno == EAGAIN || errno == EINTR)) return;
+      ::close(dc.fd);
+      dc.fd = -1;
+      return;
+    }
+    dc.text.append(buf, static_cast<std::size_t>(k));
+    for (std::size_t nl; (nl = dc.text.find('\n')) != std::string::npos;) {
+      const std::string command = trim(dc.text.substr(0, nl));
+      dc.text.erase(0, nl + 1);
+      snap.dashboard_commands.push_back(command);
+      const std::string reply = dashboard_reply(command) + "\n";
+      send_bytes(dc.fd, std::vector<uint8_t>(reply.begin(), reply.end()));
+    }
+  }
+
   // speedj / stopj: accelerate towards `goal` at `a` on the leading axis, the others scaled to arrive together.
   void approach(const std::array<double, 6>& goal, double a) {
     double lead = 0;
@@ -721,6 +749,7 @@ RtdeEmulator::RtdeEmulator(RtdeEmulatorOptions o) : impl_(new Impl) {
   impl_->dt = step_s_;
   impl_->rtde_listen = listen_loopback(&rtde_port_);
   impl_->script_listen = listen_loopback(&script_port_);
+  impl_->dashboard_listen = listen_loopback(&dashboard_port_);
   impl_->refresh_snapshot();
   thread_ = std::thread([this] { run(); });
 }
@@ -734,8 +763,11 @@ RtdeEmulator::~RtdeEmulator() {
   impl_->close_client();
   for (auto& sc : impl_->script_clients)
     if (sc.fd >= 0) ::close(sc.fd);
+  for (auto& dc : impl_->dashboard_clients)
+    if (dc.fd >= 0) ::close(dc.fd);
   ::close(impl_->rtde_listen);
   ::close(impl_->script_listen);
+  ::close(impl_->dashboard_listen);
   delete impl_;
 }
 
@@ -750,7 +782,9 @@ void RtdeEmulator::run() {
       fds.push_back({impl_->rtde_listen, POLLIN, 0});
       fds.push_back({impl_->script_listen, POLLIN, 0});
       fds.push_back({impl_->client, POLLIN, 0});  // fd -1 is ignored by poll
+      fds.push_back({impl_->dashboard_listen, POLLIN, 0});
       for (const auto& sc : impl_->script_clients) fds.push_back({sc.fd, POLLIN, 0});
+      for (const auto& dc : impl_->dashboard_clients) fds.push_back({dc.fd, POLLIN, 0});
     }
     const auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(next_tick - clock::now()).count();
     timespec ts{static_cast<time_t>(std::max<int64_t>(0, wait) / 1000000000),
@@ -783,13 +817,23 @@ void RtdeEmulator::run() {
       }
     }
     if (fds[2].fd >= 0 && fds[2].fd == m.client && (fds[2].revents & (POLLIN | POLLHUP | POLLERR))) m.read_client();
-    for (std::size_t i = 3; i < fds.size(); ++i)
-      if (fds[i].revents & (POLLIN | POLLHUP | POLLERR))
-        for (auto& sc : m.script_clients)
-          if (sc.fd == fds[i].fd) m.read_script(sc);
-    m.script_clients.erase(
-        std::remove_if(m.script_clients.begin(), m.script_clients.end(), [](const auto& sc) { return sc.fd < 0; }),
-        m.script_clients.end());
+    if (fds[3].revents & POLLIN) {
+      const int c = ::accept4(m.dashboard_listen, nullptr, nullptr, SOCK_CLOEXEC);
+      if (c >= 0) {
+        const std::string hello = "Connected: Universal Robots Dashboard Server\n";
+        send_bytes(c, std::vector<uint8_t>(hello.begin(), hello.end()));
+        m.dashboard_clients.push_back({c, ""});
+      }
+    }
+    for (std::size_t i = 4; i < fds.size(); ++i) {
+      if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      for (auto& sc : m.script_clients)
+        if (sc.fd == fds[i].fd) m.read_script(sc);
+      for (auto& dc : m.dashboard_clients)
+        if (dc.fd == fds[i].fd) m.read_dashboard(dc);
+    }
+    for (auto* conns : {&m.script_clients, &m.dashboard_clients})
+      conns->erase(std::remove_if(conns->begin(), conns->end(), [](const auto& c) { return c.fd < 0; }), conns->end());
     if (m.drop) {
       m.drop = false;
       m.close_client();

@@ -34,6 +34,7 @@ struct RtdeEmulatorOptions {
   double boot_time_s = 4321.0;  // the first package's timestamp
   int32_t robot_mode = 7;       // running
   int32_t safety_mode = 1;      // normal
+  bool remote_control = true;   // e-Series: the pendant's Remote Control mode (the dashboard server says)
 };
 
 struct ReceivedProgram {
@@ -51,6 +52,7 @@ struct RtdeSnapshot {
   uint64_t data_packages_sent = 0, input_packages = 0;
   std::vector<std::string> protocol_errors;  // anything the client did against the protocol
   std::vector<ReceivedProgram> programs;
+  std::vector<std::string> dashboard_commands;  // each line a dashboard client sent
   bool client_connected = false, streaming = false;
 
   double time_s = 0;  // controller clock
@@ -76,6 +78,7 @@ class RtdeEmulator {
 
   uint16_t rtde_port() const { return rtde_port_; }
   uint16_t script_port() const { return script_port_; }
+  uint16_t dashboard_port() const { return dashboard_port_; }
   double step_s() const { return step_s_; }
 
   RtdeSnapshot snapshot() const;
@@ -95,7 +98,7 @@ class RtdeEmulator {
   struct Impl;
   void run();
 
-  uint16_t rtde_port_ = 0, script_port_ = 0;
+  uint16_t rtde_port_ = 0, script_port_ = 0, dashboard_port_ = 0;
   double step_s_ = 0.008;
   Impl* impl_;
   mutable std::mutex mutex_;

@@ -27,6 +27,7 @@ Params params_for(const RtdeEmulator& e, const Params& extra = {}) {
   Params p = {{"host", "127.0.0.1"},
               {"rtde_port", std::to_string(e.rtde_port())},
               {"script_port", std::to_string(e.script_port())},
+              {"dashboard_port", std::to_string(e.dashboard_port())},
               {"connect_timeout_s", "1"},
               {"activate_timeout_s", "1"}};
   for (const auto& [k, v] : extra) p[k] = v;
@@ -505,6 +506,36 @@ TEST(UrRtdePlugin, ESeriesRunsAt500HzOrAChosenRate) {
   const double periods = static_cast<double>(b.t_ns - a.t_ns) / 8e6;  // every 4th 2 ms tick
   EXPECT_GE(periods, 0.999);
   EXPECT_NEAR(periods, std::round(periods), 1e-3);
+}
+
+TEST(UrRtdePlugin, AnESeriesInLocalControlIsRefusedBeforeAnyProgramIsSent) {
+  RtdeEmulatorOptions o;
+  o.major = 5;
+  o.minor = 11;
+  o.remote_control = false;
+  RtdeEmulator emu(o);
+  UrRtdePlugin p(params_for(emu));
+  ASSERT_EQ(p.configure(), HAPTEL_OK) << p.error();
+  EXPECT_EQ(p.activate(), HAPTEL_E_STATE);
+  EXPECT_NE(p.error().find("Local Control"), std::string::npos) << p.error();
+  EXPECT_NE(p.error().find("Remote Control"), std::string::npos) << p.error();
+  const auto snap = emu.snapshot();
+  EXPECT_TRUE(snap.programs.empty());
+  EXPECT_EQ(snap.dashboard_commands, std::vector<std::string>{"is in remote control"});
+}
+
+TEST(UrRtdePlugin, AnESeriesInRemoteControlStartsAndACb3IsNotAsked) {
+  RtdeEmulatorOptions o;
+  o.major = 5;
+  o.minor = 11;
+  RtdeEmulator e_series(o);
+  UrRtdePlugin p(params_for(e_series));
+  start(p);
+  EXPECT_EQ(e_series.snapshot().dashboard_commands, std::vector<std::string>{"is in remote control"});
+  RtdeEmulator cb3;
+  UrRtdePlugin q(params_for(cb3));
+  start(q);
+  EXPECT_TRUE(cb3.snapshot().dashboard_commands.empty());
 }
 
 TEST(UrRtdePlugin, FrequencyAboveTheControllersMaximumIsAConfigError) {

@@ -45,6 +45,7 @@ TEST(UrRtdeTrial, ShippedRealRobotConfigRunsAgainstTheEmulators) {
       ++backend_lines;
       line = "backend: {plugin: ur_rtde, host: 127.0.0.1, rtde_port: " + std::to_string(robot.rtde_port()) +
              ", script_port: " + std::to_string(robot.script_port()) +
+             ", dashboard_port: " + std::to_string(robot.dashboard_port()) +
              ", ft_host: 127.0.0.1, ft_port: " + std::to_string(box.udp_port()) +
              ", ft_http_port: " + std::to_string(box.http_port()) + "}";
     }
