@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -148,14 +149,28 @@ void apply_override(YAML::Node root, const std::string& assignment) {
   parent[parts.back()] = value;
 }
 
-void check_allowed(const std::string& file, const YAML::Node& node, const std::string& path, const SchemaEntry& entry,
-                   const std::string& value) {
-  const std::vector<std::string> allowed = allowed_values(entry);
-  if (allowed.empty() || std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return;
-  std::string list;
-  for (std::size_t i = 0; i < allowed.size(); ++i)
-    list += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + allowed[i];
-  fail(file, node, path, "expected " + list + ", got '" + value + "'");
+// What the type check lets through but the entry's `valid` does not: a string not in its list, a number
+// outside its interval.
+void check_valid(const std::string& file, const YAML::Node& node, const std::string& path, const SchemaEntry& entry,
+                 const std::string& value) {
+  if (entry.type == HAPTEL_PARAM_STRING) {
+    const std::vector<std::string> allowed = allowed_values(entry);
+    if (allowed.empty() || std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return;
+    std::string list;
+    for (std::size_t i = 0; i < allowed.size(); ++i)
+      list += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + allowed[i];
+    fail(file, node, path, "expected " + list + ", got '" + value + "'");
+  }
+  const std::optional<Interval> interval = valid_interval(entry);
+  if (!interval) return;
+  std::stringstream items(value);
+  for (std::string item; std::getline(items, item, ',');) {
+    double x = 0;
+    if (parse_number(trim(item), x) && interval->contains(x)) continue;
+    fail(file, node, path,
+         std::string("expected ") + (entry.type == HAPTEL_PARAM_NUMBER_LIST ? "each value" : "a value") + " in " +
+             entry.valid + ", got '" + value + "'");
+  }
 }
 
 void collect_schema_values(const std::string& file, const YAML::Node& node, const std::string& prefix,
@@ -178,7 +193,7 @@ void collect_schema_values(const std::string& file, const YAML::Node& node, cons
       } catch (const std::invalid_argument& e) {
         fail(file, kv.second, path, e.what());
       }
-      check_allowed(file, kv.second, path, *entry, values.string(path));
+      check_valid(file, kv.second, path, *entry, values.string(path));
     } else if (is_prefix) {
       if (!kv.second.IsMap()) fail(file, kv.second, path, "expected a map of settings");
       collect_schema_values(file, kv.second, path, schema, values);
@@ -192,11 +207,34 @@ void collect_schema_values(const std::string& file, const YAML::Node& node, cons
 
 std::vector<std::string> allowed_values(const SchemaEntry& entry) {
   std::vector<std::string> out;
-  if (entry.allowed == nullptr) return out;
-  std::stringstream ss(entry.allowed);
+  if (entry.valid == nullptr || entry.type != HAPTEL_PARAM_STRING) return out;
+  std::stringstream ss(entry.valid);
   std::string item;
   while (std::getline(ss, item, '|')) out.push_back(item);
   return out;
+}
+
+std::optional<Interval> valid_interval(const SchemaEntry& entry) {
+  if (entry.valid == nullptr || entry.type == HAPTEL_PARAM_STRING || entry.type == HAPTEL_PARAM_BOOL)
+    return std::nullopt;
+  const std::string text = trim(entry.valid);
+  const std::size_t comma = text.find(',');
+  Interval iv;
+  const auto bound = [&](const std::string& t, double& v) {
+    const std::string b = trim(t);
+    if (b == "inf" || b == "-inf") {
+      v = b == "inf" ? HUGE_VAL : -HUGE_VAL;
+      return true;
+    }
+    return parse_number(b, v);
+  };
+  if (text.size() < 5 || comma == std::string::npos || (text.front() != '[' && text.front() != '(') ||
+      (text.back() != ']' && text.back() != ')') || !bound(text.substr(1, comma - 1), iv.lo) ||
+      !bound(text.substr(comma + 1, text.size() - comma - 2), iv.hi) || !(iv.lo <= iv.hi))
+    throw std::invalid_argument(std::string(entry.key) + ": '" + entry.valid + "' is not an interval");
+  iv.lo_open = text.front() == '(';
+  iv.hi_open = text.back() == ')';
+  return iv;
 }
 
 const char* type_name(int32_t type) {
@@ -227,9 +265,12 @@ std::string canonical_value(const std::string& text, bool is_list, int32_t type)
       throw std::invalid_argument(std::string("expected ") + type_name(type) + ", got '" + text + "'");
     case HAPTEL_PARAM_INT: {
       char* end = nullptr;
+      errno = 0;
       const long long v = std::strtoll(t.c_str(), &end, 10);
       if (is_list || t.empty() || *end != '\0')
         throw std::invalid_argument(std::string("expected ") + type_name(type) + ", got '" + text + "'");
+      if (errno == ERANGE)  // strtoll clamps: say so rather than run with another number
+        throw std::invalid_argument(std::string("expected ") + type_name(type) + " of 64 bits, got '" + text + "'");
       return std::to_string(v);
     }
     case HAPTEL_PARAM_NUMBER: {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -14,19 +15,31 @@
 
 namespace haptel::config {
 
-// One key of a schema table: the fields of a plug-in parameter's spec (abi.h), key = dotted path, and for
-// enum-like strings the values it accepts.
+// One key of a schema table: the fields of a plug-in parameter's spec (abi.h), key = dotted path, and the
+// values it accepts beyond its type.
 struct SchemaEntry {
   const char* key;
   int32_t type;  // haptel_param_type
   const char* unit;
   const char* default_value;  // nullptr: required
   const char* doc;
-  const char* allowed = nullptr;  // "fast|realtime": the only values accepted; nullptr: any of the type
+  // An enum-like string's values, "fast|realtime"; a number's interval, "[0, 1e6]" or "(0, 10]", for each
+  // element of a list ("inf" for no bound); nullptr: any value of the type.
+  const char* valid = nullptr;
 };
 
-// The values of an `allowed` list, in order ("a|b" -> {"a", "b"}); empty when there is none.
+// The values of a string entry's `valid` list, in order ("a|b" -> {"a", "b"}); empty when there is none.
 std::vector<std::string> allowed_values(const SchemaEntry& entry);
+
+// A number entry's `valid` interval.
+struct Interval {
+  double lo = 0, hi = 0;
+  bool lo_open = false, hi_open = false;
+  bool contains(double x) const { return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi); }
+};
+// The interval of a number entry; nullopt when it has none. Throws std::invalid_argument for a `valid`
+// text that is not an interval (a schema table's mistake).
+std::optional<Interval> valid_interval(const SchemaEntry& entry);
 
 // A configuration problem, already formatted "file:line: key: what was expected".
 struct ConfigError : std::runtime_error {

@@ -12,9 +12,9 @@ constexpr config::SchemaEntry kTruthSchema[] = {
     {"truth.enabled", HAPTEL_PARAM_BOOL, "", "true",
      "compute the FCL ground truth each cycle and log the gt_* columns"},
     {"truth.epsilon", HAPTEL_PARAM_NUMBER, "m", "0.001",
-     "a link closer than this to an object is in contact (penetration always is)"},
+     "a link closer than this to an object is in contact (penetration always is)", "[0, 1]"},
     {"truth.distance_cutoff", HAPTEL_PARAM_NUMBER, "m", "0.1",
-     "distances beyond this are not computed; gt_dist saturates here"},
+     "distances beyond this are not computed; gt_dist saturates here", "(0, 10]"},
     {"truth.hand_from_link", HAPTEL_PARAM_STRING, "", "hand",
      "this link and every link distal to it are the hand channel (forearm armband), the others the arm channel. Paper: "
      "what is "

@@ -1,1 +1,2 @@
 haptel_add_test(test_config SOURCES test_config.cpp LIBRARIES haptel_config)
+haptel_add_test(test_schemas SOURCES test_schemas.cpp LIBRARIES haptel_config haptel_stages haptel_truth)

@@ -188,3 +188,15 @@ TEST(SchemaEntry, AllowedValuesSplitTheList) {
   EXPECT_TRUE(allowed_values(open).empty());
   EXPECT_EQ(allowed_values(closed), (std::vector<std::string>{"a", "bb", "c"}));
 }
+
+TEST_F(ConfigFiles, ANumberOutsideItsIntervalOrAnIntegerBeyond64BitsIsRefusedNamingTheLine) {
+  EXPECT_EQ(error_of(std::string(kMinimal) + "run:\n  log_every: 0\n"),
+            file() + ":6: run.log_every: expected a value in [1, 1e6], got '0'");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "run:\n  flush_period_s: -1\n"),
+            file() + ":6: run.flush_period_s: expected a value in (0, 3600], got '-1'");
+  EXPECT_EQ(error_of(std::string(kMinimal) + "run:\n  seed: 99999999999999999999\n"),
+            file() + ":6: run.seed: expected an integer of 64 bits, got '99999999999999999999'");
+  EXPECT_NE(error_of(kMinimal, {"clutch.release_s=-0.5"}).find("clutch.release_s: expected a value in (0, 10]"),
+            std::string::npos);
+  EXPECT_EQ(load(std::string(kMinimal) + "run:\n  log_every: 5\n").values.integer("run.log_every"), 5);
+}
