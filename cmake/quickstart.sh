@@ -24,7 +24,7 @@ case "${1:-}" in
     bash cmake/install-deps.sh
     configure_and_build release
     out="${HAPTEL_OUT:-out/quickstart}"
-    ./build/release/bin/haptel run --out "$out" --fast
+    ./build/release/bin/haptel run --out "$out" --fast --force
     ./build/release/bin/haptel report "$out" --html
     ;;
   test)

@@ -31,3 +31,7 @@ find_program(HAPTEL_CLANG_FORMAT clang-format)
 if(HAPTEL_CLANG_FORMAT AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
   add_test(NAME source_format COMMAND bash cmake/format.sh --check WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+haptel_add_test(test_trial_output SOURCES test_trial_output.cpp LIBRARIES nlohmann_json::nlohmann_json haptel_test_support)
+add_dependencies(test_trial_output haptel fake_backend haptel_input_recorded haptic_virtual)
+target_compile_definitions(test_trial_output PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>" HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -15,6 +15,7 @@ struct RunArgs {
   bool realtime = false;
   bool fast = false;
   bool quiet = false;
+  bool force = false;
   std::vector<std::string> sets;
   std::string calibration;
 };
@@ -32,10 +33,12 @@ void add_run(CLI::App& app) {
   run->add_option("--calibration", args->calibration,
                   "Estimator joint model from `haptel calibrate` (its estimation.* keys; --set still wins)");
   run->add_flag("--quiet,-q", args->quiet, "Print only errors");
+  run->add_flag("--force", args->force, "Replace the trial the --out folder already holds (its files are removed)");
   run->callback([args, duration] {
     haptel::loop::RunOptions options;
     options.config_path = args->config;
     options.out_dir = args->out;
+    options.force = args->force;
     if (duration->count() > 0) options.duration_s = args->duration;  // checked with the config's
     if (args->realtime) options.mode = "realtime";
     if (args->fast) options.mode = "fast";

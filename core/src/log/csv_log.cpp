@@ -1,17 +1,22 @@
 #include "log/csv_log.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
+
+#include "log/output_file.hpp"
 
 namespace haptel::log {
 
 CsvLog::CsvLog(const std::string& path, double flush_period_s, std::size_t ring_rows)
-    : flush_period_s_(flush_period_s), ring_(ring_rows) {
-  file_ = std::fopen(path.c_str(), "w");
-  if (file_ == nullptr) throw std::runtime_error("cannot create " + path);
+    : flush_period_s_(flush_period_s), ring_(ring_rows), path_(path) {
+  file_ = open_output_file(path);
   std::string header;
   const auto names = column_names();
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -19,8 +24,7 @@ CsvLog::CsvLog(const std::string& path, double flush_period_s, std::size_t ring_
     header += names[i];
   }
   header += '\n';
-  std::fwrite(header.data(), 1, header.size(), file_);
-  std::fflush(file_);
+  write_out(header);
   writer_ = std::thread([this] { writer_loop(); });
 }
 
@@ -78,14 +82,28 @@ void CsvLog::drain(std::string& buffer) {
     ++n;
     if (buffer.size() > (1u << 20)) {  // release ring slots as we go so the producer never waits long
       tail_.store(tail, std::memory_order_release);
-      if (file_) std::fwrite(buffer.data(), 1, buffer.size(), file_);
+      write_out(buffer);
       buffer.clear();
     }
   }
   tail_.store(tail, std::memory_order_release);
-  if (file_ && !buffer.empty()) std::fwrite(buffer.data(), 1, buffer.size(), file_);
-  written_.fetch_add(n);
+  if (!buffer.empty()) write_out(buffer);
+  if (!failed()) written_.fetch_add(n);
 }
+
+void CsvLog::write_out(const std::string& buffer) {
+  if (file_ == nullptr || failed()) return;
+  if (std::fwrite(buffer.data(), 1, buffer.size(), file_) == buffer.size()) {
+    bytes_ += buffer.size();
+    return;
+  }
+  error_ = path_ + ": write failed: " + std::strerror(errno);
+  // A write the disk cut short leaves part of a row: cut the file back to the rows written whole.
+  if (::ftruncate(::fileno(file_), static_cast<off_t>(bytes_)) != 0) error_ += " (and the last row is torn)";
+  failed_.store(true, std::memory_order_release);
+}
+
+std::string CsvLog::error() const { return failed() ? error_ : std::string(); }
 
 void CsvLog::flush() {
   std::string buffer;
@@ -103,7 +121,7 @@ void CsvLog::writer_loop() {
     drain(buffer);
     if (std::chrono::duration<double>(clock::now() - last_flush).count() >= flush_period_s_) {
       std::lock_guard<std::mutex> lock(io_mutex_);
-      if (file_) std::fflush(file_);
+      if (file_ && !failed()) ::fdatasync(::fileno(file_));  // on the disk, not only in the page cache
       last_flush = clock::now();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));

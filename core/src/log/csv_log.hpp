@@ -1,6 +1,8 @@
 // log.csv writer: the control loop pushes rows into a preallocated single-producer/single-consumer ring
-// (no allocation, no lock, no I/O in the cycle); a writer thread formats and writes them and flushes at
-// least every flush_period_s of wall time, so a crash loses at most that much. NaN cells are empty.
+// (no allocation, no lock, no I/O in the cycle); a writer thread formats them and writes whole rows, one
+// write(2) per batch, every 2 ms, and syncs the file every flush_period_s of wall time. A crash loses the
+// rows not yet written; a write the disk cuts short is cut back to the last whole row. NaN cells are empty.
+// The first write error stops the writing and is kept: the loop reads failed() and ends the trial.
 #pragma once
 
 #include <atomic>
@@ -18,7 +20,7 @@ namespace haptel::log {
 
 class CsvLog {
  public:
-  // Opens `path` and writes the header. Throws std::runtime_error if the file cannot be created.
+  // Opens `path` (a regular file, log/output_file.hpp) and writes the header. Throws OutputError.
   // The writer drains the ring every 2 ms, so 2048 rows (2.6 MB) are seconds of headroom even for a
   // --fast loop; a bigger ring only costs start-up time (its pages are touched when it is zeroed).
   CsvLog(const std::string& path, double flush_period_s, std::size_t ring_rows = 2048);
@@ -32,6 +34,9 @@ class CsvLog {
   void flush();
   void close();
   uint64_t rows_written() const { return written_.load(); }
+  // True once a write failed; error() says which and why. Real-time safe.
+  bool failed() const { return failed_.load(std::memory_order_acquire); }
+  std::string error() const;
   uint64_t stalls() const { return stalls_.load(); }
 
   // Formats one row exactly as the file holds it (deterministic: same values, same bytes).
@@ -40,6 +45,7 @@ class CsvLog {
  private:
   void writer_loop();
   void drain(std::string& buffer);
+  void write_out(const std::string& buffer);  // under io_mutex_
 
   std::FILE* file_ = nullptr;
   double flush_period_s_;
@@ -49,6 +55,9 @@ class CsvLog {
   std::atomic<uint64_t> written_{0};
   std::atomic<uint64_t> stalls_{0};
   std::atomic<bool> closing_{false};
+  std::atomic<bool> failed_{false};
+  std::string path_, error_;  // error_: written once, before failed_ is set
+  uint64_t bytes_ = 0;        // written whole so far (under io_mutex_)
   std::mutex io_mutex_;
   std::thread writer_;
 };

@@ -67,7 +67,10 @@ LogTable read_log_csv(const std::string& path) {
     bool ok = cells.size() == t.names_.size();
     for (std::size_t c = 0; ok && c < cells.size(); ++c) ok = parse_cell(cells[c], values[c]);
     if (!ok) {
-      if (!have_next) break;  // the row a crash cut short
+      if (!have_next) {  // the row a crash cut short
+        t.torn_tail_ = true;
+        break;
+      }
       throw LogReadError(path + ":" + std::to_string(number) + ": expected " + std::to_string(t.names_.size()) +
                          " numbers, got '" + line.substr(0, 80) + "'");
     }

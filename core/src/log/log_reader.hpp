@@ -21,12 +21,15 @@ class LogTable {
   // Throws LogReadError naming the file when there is no such column.
   const std::vector<double>& column(const std::string& name) const;
   const std::string& file() const { return file_; }
+  // The file ended in a row cut short (a crashed run), which was dropped.
+  bool torn_tail() const { return torn_tail_; }
 
  private:
   friend LogTable read_log_csv(const std::string& path);
   int index(const std::string& name) const;
 
   std::string file_;
+  bool torn_tail_ = false;
   std::vector<std::string> names_;
   std::vector<std::vector<double>> columns_;  // columns_[c][row]
 };

@@ -1,7 +1,8 @@
 #include "log/summary.hpp"
 
+#include "log/output_file.hpp"
+
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -57,14 +58,7 @@ void write_summary(const std::string& path, const TrialSummary& s) {
   j["haptic_frames"] = frames;
   j["exit_code"] = s.exit_code;
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot create " + tmp);
-    out << j.dump(2) << '\n';
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  write_file_atomically(path, j.dump(2) + "\n");
 }
 
 }  // namespace haptel::log

@@ -174,6 +174,7 @@ std::optional<Ending> Loop::cycle() {
   const haptel_status read = t_.backend->read_state(state_);
   const auto compute_start = Clock::now();
   if (!finish_cycle()) return stop_robot(Outcome::Fault, truth_error_, kExitFault);
+  if (t_.csv && t_.csv->failed()) return stop_robot(Outcome::Fault, t_.csv->error(), kExitFault);
   if (read != HAPTEL_OK)
     return stop_robot(
         Outcome::Fault,
@@ -392,6 +393,9 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
     ending = Ending{ran_out, "", kExitOk, false, std::nullopt};
   }
   shut_down(trial);
+  // The last rows are written at close: a write that fails there fails the trial too.
+  if (trial.csv && trial.csv->failed() && ending->outcome != Outcome::Fault)
+    ending = Ending{Outcome::Fault, trial.csv->error(), kExitFault, false, std::nullopt};
   summarize(trial, loop, *ending, wall_start, summary);
   if (!options.out_dir.empty()) {
     try {

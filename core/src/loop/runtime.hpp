@@ -41,6 +41,7 @@ struct CycleView {
 struct RunOptions {
   std::string config_path;                         // a trial config (YAML)
   std::string out_dir;                             // "" = write no files
+  bool force = false;                              // replace the trial an existing out_dir holds
   std::optional<double> duration_s;                // overrides run.duration_s
   std::optional<std::string> mode;                 // "fast" | "realtime", overrides run.mode
   std::vector<std::string> overrides;              // --set key.path=value

@@ -16,6 +16,26 @@ namespace fs = std::filesystem;
 
 constexpr double kMaxDurationS = 1e6;  // ~11.6 days: longer is a typo, and runs forever in practice
 
+// A fresh folder for the trial's files. One that holds a trial already is refused (its files would be
+// mixed with the new run's) unless `force`, which removes that trial's files first: the regular files and
+// links at its top level, never a subfolder or what a link points to.
+void prepare_out_dir(const std::string& dir, bool force) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw config::ConfigError("--out " + dir + ": cannot create the folder: " + ec.message());
+  if (!fs::is_directory(fs::symlink_status(dir, ec)))
+    throw config::ConfigError("--out " + dir + ": is not a folder (a symbolic link is not followed)");
+  const bool holds_trial = fs::exists(fs::symlink_status(fs::path(dir) / "summary.json", ec)) ||
+                           fs::exists(fs::symlink_status(fs::path(dir) / "log.csv", ec));
+  if (!holds_trial) return;
+  if (!force)
+    throw config::ConfigError("--out " + dir +
+                              ": already holds a trial (summary.json, log.csv); choose another folder, or --force "
+                              "to replace it");
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.is_symlink(ec) || entry.is_regular_file(ec)) fs::remove(entry.path(), ec);
+}
+
 // The config, with what its schema cannot check: the run's length, the clutch key, the output folder.
 void load_config(const RunOptions& options, Trial& trial) {
   const std::string path = options.config_path.empty() ? default_config_path() : options.config_path;
@@ -36,11 +56,7 @@ void load_config(const RunOptions& options, Trial& trial) {
   if (values.string("clutch.key").size() != 1)
     throw config::ConfigError(trial.cfg.file + ": clutch.key: expected one character, got '" +
                               values.string("clutch.key") + "'");
-  if (!options.out_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(options.out_dir, ec);
-    if (ec) throw config::ConfigError("--out " + options.out_dir + ": cannot create the folder: " + ec.message());
-  }
+  if (!options.out_dir.empty()) prepare_out_dir(options.out_dir, options.force);
 }
 
 std::unique_ptr<plugin::HostServices> make_host(const RunOptions& options, const Trial& trial) {

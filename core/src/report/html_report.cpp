@@ -168,7 +168,10 @@ std::string write_html_report(const std::string& dir_text, bool png) {
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>haptel trial: "
        << escaped(dir.filename().string()) << "</title><style>" << kStyle << "</style></head><body>\n"
        << "<h1>haptel trial report</h1>\n<p>" << escaped(fs::absolute(dir).string()) << "</p>\n"
-       << summary_table(summary) << "<h2>Over time</h2>\n"
+       << summary_table(summary)
+       << (log.torn_tail() ? "<p>log.csv ends in a row cut short (the run was killed); that row is left out.</p>\n"
+                           : "")
+       << "<h2>Over time</h2>\n"
        << inline_svg(dir / "timeline.svg") << "<h2>The end effector's path</h2>\n"
        << inline_svg(dir / "paths.svg");
   if (fs::exists(dir / "camera.png"))

@@ -34,7 +34,8 @@ constexpr const char* kFormat = "haptel-study/1";
 
 pid_t spawn_trial(const std::string& exe, const std::string& config, const std::string& dir,
                   const std::vector<std::string>& overrides) {
-  std::vector<std::string> args = {exe, "run", config, "--out", dir, "--fast"};
+  // The study owns its trial folders: a trial run again replaces its earlier attempt.
+  std::vector<std::string> args = {exe, "run", config, "--out", dir, "--fast", "--force"};
   for (const auto& o : overrides) {
     args.push_back("--set");
     args.push_back(o);

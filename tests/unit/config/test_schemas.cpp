@@ -17,7 +17,8 @@ namespace {
 
 std::vector<SchemaEntry> all_entries() {
   std::vector<SchemaEntry> out;
-  for (const auto& table : {haptel::config::core_schema(), haptel::stages::stage_schema(), haptel::truth::truth_schema()})
+  for (const auto& table :
+       {haptel::config::core_schema(), haptel::stages::stage_schema(), haptel::truth::truth_schema()})
     out.insert(out.end(), table.begin(), table.end());
   return out;
 }
@@ -34,7 +35,8 @@ TEST(Schemas, EveryNumberHasAnIntervalHoldingItsDefault) {
     if (e.default_value == nullptr) continue;
     std::stringstream items(e.default_value);
     for (std::string item; std::getline(items, item, ',');)
-      EXPECT_TRUE(interval->contains(std::stod(item))) << e.key << ": default " << e.default_value << " outside " << e.valid;
+      EXPECT_TRUE(interval->contains(std::stod(item)))
+          << e.key << ": default " << e.default_value << " outside " << e.valid;
   }
   EXPECT_GT(numbers, 35);
 }
