@@ -30,7 +30,9 @@ constexpr SchemaEntry kCoreSchema[] = {
      "deliver the armband frames to an input device that feels them (a synthetic operator): the study's W (true) or N "
      "(false)"},
     {"run.flush_period_s", HAPTEL_PARAM_NUMBER, "s", "0.5",
-     "wall-clock period of syncing log.csv to the disk (rows reach the file every 2 ms; a power cut loses at most this)", "(0, 3600]"},
+     "wall-clock period of syncing log.csv to the disk (rows reach the file every 2 ms; a power cut loses at most "
+     "this)",
+     "(0, 3600]"},
 };
 }  // namespace
 
