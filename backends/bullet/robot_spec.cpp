@@ -9,6 +9,7 @@
 #include <functional>
 #include <sstream>
 
+#include "haptel/sdk/input_bounds.hpp"
 #include "robot_spec.hpp"
 
 namespace haptel::bullet {
@@ -61,14 +62,17 @@ bool RobotSpec::is_descendant(int b, int ancestor) const {
 RobotSpec load_urdf(const std::string& path) {
   if (path.empty())
     throw RobotError("no URDF configured (set robot.urdf in the trial config or the backend's 'urdf' parameter)");
-  std::ifstream in(path);
-  if (!in) throw RobotError(path + ": cannot open the URDF file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  try {
+    text = sdk::read_text_file(path);
+    sdk::check_xml_nesting(text, path);
+  } catch (const sdk::InputBoundsError& e) {
+    throw RobotError(e.what());
+  }
 
   CaptureOutput capture;
   console_bridge::useOutputHandler(&capture);
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(ss.str());
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
   console_bridge::restorePreviousOutputHandler();
   if (!model) throw RobotError(path + ": not a valid URDF" + (capture.text().empty() ? "" : ": " + capture.text()));
   urdf::LinkConstSharedPtr root = model->getRoot();

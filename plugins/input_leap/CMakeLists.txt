@@ -5,7 +5,7 @@
 # only export must stay haptel_plugin_entry.
 add_library(haptel_leap_frame STATIC leap_frame.cpp leap_to_runtime.cpp hand_reading.cpp leapc_frame.cpp)
 target_include_directories(haptel_leap_frame PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(haptel_leap_frame PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(haptel_leap_frame PUBLIC Eigen3::Eigen PRIVATE haptel::sdk nlohmann_json::nlohmann_json)
 target_compile_features(haptel_leap_frame PUBLIC cxx_std_20)
 set_target_properties(haptel_leap_frame PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 haptel_warnings(haptel_leap_frame)

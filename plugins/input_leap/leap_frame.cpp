@@ -3,6 +3,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "haptel/sdk/input_bounds.hpp"
+
 namespace haptel::leap {
 namespace {
 
@@ -92,7 +94,10 @@ void attach_index_fingers(const json& frame, LeapFrame& out) {
 ParsedMessage parse_message(std::string_view text) {
   json doc;
   try {
+    sdk::check_json_nesting(text, "Leap message");  // the parser recurses per level: bound it first
     doc = json::parse(text.begin(), text.end());
+  } catch (const sdk::InputBoundsError& e) {
+    throw std::invalid_argument(e.what());
   } catch (const json::parse_error& e) {
     // e.byte is the 1-based position where parsing stopped.
     throw std::invalid_argument("JSON syntax error at byte " + std::to_string(e.byte) + ": " + std::string(e.what()));

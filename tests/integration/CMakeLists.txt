@@ -35,3 +35,7 @@ endif()
 haptel_add_test(test_trial_output SOURCES test_trial_output.cpp LIBRARIES nlohmann_json::nlohmann_json haptel_test_support)
 add_dependencies(test_trial_output haptel fake_backend haptel_input_recorded haptic_virtual)
 target_compile_definitions(test_trial_output PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>" HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+haptel_add_test(test_hostile_inputs SOURCES test_hostile_inputs.cpp LIBRARIES haptel_test_support)
+add_dependencies(test_hostile_inputs haptel fake_backend)
+target_compile_definitions(test_hostile_inputs PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>")

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "log/summary.hpp"
 #include "report/html_report.hpp"
 
 namespace {
@@ -82,11 +83,11 @@ void add_report(CLI::App& app) {
   cmd->callback([args] {
     const auto dir = std::make_shared<std::string>(args->dir);
     const std::string path = *dir + "/summary.json";
-    std::ifstream in(path);
-    if (!in) throw haptel::app::Exit(2, path + ": cannot read");
     nlohmann::json s;
     try {
-      s = nlohmann::json::parse(in);
+      s = nlohmann::json::parse(haptel::log::read_summary_text(path));
+    } catch (const std::runtime_error& e) {
+      throw haptel::app::Exit(2, e.what());
     } catch (const nlohmann::json::exception& e) {
       throw haptel::app::Exit(2, path + ": not valid JSON: " + e.what());
     }

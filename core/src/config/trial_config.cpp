@@ -12,6 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haptel/sdk/input_bounds.hpp"
+
 namespace haptel::config {
 
 namespace fs = std::filesystem;
@@ -359,6 +361,9 @@ std::vector<SchemaEntry> full_schema(std::span<const SchemaEntry> pipeline_schem
   return all;
 }
 
+// A trial config is a page of settings; a megabyte is a mistake (or an attack on the parser's memory).
+constexpr std::size_t kMaxConfigBytes = std::size_t{1} << 20;
+
 TrialConfig load_trial_config(const std::string& path, const std::vector<std::string>& overrides,
                               const std::string& asset_dir, std::span<const SchemaEntry> pipeline_schema) {
   TrialConfig cfg;
@@ -368,9 +373,11 @@ TrialConfig load_trial_config(const std::string& path, const std::vector<std::st
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a folder, expected a trial config file (YAML)");
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot read the file");
+    const std::string text = sdk::read_text_file(path, kMaxConfigBytes);
+    sdk::check_yaml_nesting(text, path);
+    root = YAML::Load(text);
+  } catch (const sdk::InputBoundsError& e) {
+    throw ConfigError(e.what());
   } catch (const YAML::ParserException& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
   }

@@ -1,5 +1,6 @@
 #include "log/summary.hpp"
 
+#include "haptel/sdk/input_bounds.hpp"
 #include "log/output_file.hpp"
 
 #include <cstdio>
@@ -59,6 +60,12 @@ void write_summary(const std::string& path, const TrialSummary& s) {
   j["exit_code"] = s.exit_code;
 
   write_file_atomically(path, j.dump(2) + "\n");
+}
+
+std::string read_summary_text(const std::string& path) {
+  std::string text = sdk::read_text_file(path);
+  sdk::check_json_nesting(text, path);
+  return text;
 }
 
 }  // namespace haptel::log

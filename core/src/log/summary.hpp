@@ -49,5 +49,8 @@ struct TrialSummary {
 
 // Writes `s` to `path` atomically (temp file + rename). Throws std::runtime_error on failure.
 void write_summary(const std::string& path, const TrialSummary& s);
+// A summary.json's text, within the size and nesting a JSON parser can take; throws std::runtime_error
+// naming the file.
+std::string read_summary_text(const std::string& path);
 
 }  // namespace haptel::log

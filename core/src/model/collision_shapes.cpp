@@ -1,4 +1,5 @@
 #include "model/collision_shapes.hpp"
+#include "haptel/sdk/input_bounds.hpp"
 
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
@@ -25,11 +26,14 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
 
 std::vector<LinkShape> collision_shapes_from_urdf(const std::string& urdf_path,
                                                   const std::vector<std::string>& link_names) {
-  std::ifstream in(urdf_path);
-  if (!in) throw ModelError(urdf_path + ": cannot open the URDF for the robot's collision shapes");
-  std::stringstream text;
-  text << in.rdbuf();
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  std::string text;
+  try {
+    text = sdk::read_text_file(urdf_path);
+    sdk::check_xml_nesting(text, urdf_path);
+  } catch (const sdk::InputBoundsError& e) {
+    throw ModelError(std::string("URDF ") + e.what());
+  }
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
   if (!model) throw ModelError(urdf_path + ": the URDF does not parse (see `haptel inspect` for details)");
 
   std::vector<LinkShape> shapes;

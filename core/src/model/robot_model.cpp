@@ -2,6 +2,7 @@
 // tree into one KDL chain, and preallocated KDL solvers answer every query without touching the heap.
 // kdl_parser is deliberately not used: it drags in ROS 1 (see ../shared/design/build-notes.md).
 #include "model/robot_model.hpp"
+#include "haptel/sdk/input_bounds.hpp"
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
@@ -160,13 +161,15 @@ const char* joint_type_name(int type) {
   }
 }
 
+// The URDF's text, within the size and nesting the XML parser can take.
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot open the file for reading");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) fail(path, "read error");
-  return s.str();
+  try {
+    std::string xml = sdk::read_text_file(path);
+    sdk::check_xml_nesting(xml, path);
+    return xml;
+  } catch (const sdk::InputBoundsError& e) {
+    throw ModelError(std::string("URDF ") + e.what());
+  }
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "log/log_reader.hpp"
+#include "log/summary.hpp"
 #include "report/trial_timeline.hpp"
 #include "study/fig10_trials.hpp"
 #include "study/figures.hpp"
@@ -122,12 +123,12 @@ std::string summary_table(const json& s) {
 }
 
 json read_summary(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ReportError(path.string() + ": cannot read");
   try {
-    return json::parse(in);
+    return json::parse(log::read_summary_text(path.string()));
   } catch (const json::exception& e) {
     throw ReportError(path.string() + ": not valid JSON: " + e.what());
+  } catch (const std::runtime_error& e) {
+    throw ReportError(e.what());
   }
 }
 

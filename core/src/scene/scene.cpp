@@ -9,7 +9,14 @@
 #include <set>
 #include <sstream>
 
+#include "haptel/sdk/input_bounds.hpp"
+
 namespace haptel::scene {
+
+namespace {
+// A scene of a few hundred objects is a few hundred kilobytes.
+constexpr std::size_t kMaxSceneBytes = std::size_t{4} << 20;
+}  // namespace
 
 namespace {
 
@@ -288,7 +295,10 @@ Scene empty_scene() {
 Scene parse_scene(const std::string& yaml_text, const std::string& file) {
   YAML::Node root;
   try {
+    sdk::check_yaml_nesting(yaml_text, file);
     root = YAML::Load(yaml_text);
+  } catch (const sdk::InputBoundsError& e) {
+    throw SceneError(e.what());
   } catch (const YAML::ParserException& e) {
     throw SceneError(file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
@@ -361,11 +371,11 @@ Scene parse_scene(const std::string& yaml_text, const std::string& file) {
 }
 
 Scene load_scene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(path + ": cannot open the scene file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_scene(ss.str(), path);
+  try {
+    return parse_scene(sdk::read_text_file(path, kMaxSceneBytes), path);
+  } catch (const sdk::InputBoundsError& e) {
+    throw SceneError(e.what());
+  }
 }
 
 }  // namespace haptel::scene

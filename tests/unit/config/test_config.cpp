@@ -131,7 +131,7 @@ TEST_F(ConfigFiles, UnreadableFile) {
     load_trial_config((dir_ / "nope.yaml").string(), {}, "", kPipelineSchema);
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir_ / "nope.yaml").string() + ": cannot read the file");
+    EXPECT_EQ(std::string(e.what()), (dir_ / "nope.yaml").string() + ": cannot open the file");
   }
 }
 
