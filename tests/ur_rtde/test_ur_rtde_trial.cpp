@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -85,6 +86,32 @@ TEST(UrRtdeTrial, ShippedRealRobotConfigRunsAgainstTheEmulators) {
   ASSERT_FALSE(f.requests.empty());
   EXPECT_EQ(f.requests.front()[3], 0x02);                                               // start streaming ...
   EXPECT_TRUE(box.wait_for([](const NetftSnapshot& x) { return !x.streaming; }, 1.0));  // ... and stopped at the end
+  fs::remove_all(dir);
+}
+
+TEST(UrRtdeTrial, ASignalDuringALongSetUpEndsTheRunAtOnce) {
+  RtdeEmulator robot;
+  NetftEmulator box;
+  box.set_silent(true);  // configure waits up to connect_timeout_s for the sensor's first record
+  const fs::path dir = fs::temp_directory_path() / ("haptel_ur_rtde_setup_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "trial.yaml") << "backend: {plugin: ur_rtde, host: 127.0.0.1, rtde_port: " << robot.rtde_port()
+                                    << ", script_port: " << robot.script_port()
+                                    << ", dashboard_port: " << robot.dashboard_port()
+                                    << ", connect_timeout_s: 30, ft_host: 127.0.0.1, ft_port: " << box.udp_port()
+                                    << ", ft_http_port: " << box.http_port() << "}\n"
+                                    << "input: {plugin: recorded_poses, file: recordings/reach_clutch.csv}\n";
+  // SIGTERM after 1 s, while configure still waits for the sensor.
+  const std::string line = "timeout --preserve-status -s TERM 1 " + std::string(HAPTEL_EXE) + " run " +
+                           (dir / "trial.yaml").string() + " --out " + (dir / "out").string() + " -q 2>&1";
+  const auto t0 = std::chrono::steady_clock::now();
+  const haptel_test::CommandRun r = haptel_test::run_command("HAPTEL_PLUGIN_PATH= " + line);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.code, 143) << r.out;
+  EXPECT_LT(seconds, 10.0) << "the set-up waited on";
+  EXPECT_NE(r.out.find("stopped by a signal during set-up"), std::string::npos) << r.out;
+  EXPECT_TRUE(robot.snapshot().programs.empty());  // never activated
   fs::remove_all(dir);
 }
 

@@ -1,5 +1,7 @@
 #include "loop/runtime.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,8 +34,20 @@ std::atomic<int>& stop_signal() {
   return signal_number;
 }
 
+std::atomic<bool>& in_setup() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
 namespace {
 extern "C" void on_stop_signal(int signal_number) {
+  if (in_setup().load()) {
+    // Nothing moves yet and nothing is recorded: a set-up that takes long (a large scene, a sensor that
+    // does not answer) ends at once, as a shell reports a signal.
+    static const char kMessage[] = "haptel: stopped by a signal during set-up (the robot was never activated)\n";
+    (void)!::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+    ::_exit(128 + signal_number);
+  }
   stop_signal().store(signal_number);
   stop_requested().store(true);
 }

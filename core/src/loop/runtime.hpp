@@ -62,7 +62,10 @@ int run_trial(const RunOptions& options, log::TrialSummary& summary, std::string
 std::atomic<bool>& stop_requested();
 // The signal that asked for the stop (SIGINT, SIGTERM), 0 when none did.
 std::atomic<int>& stop_signal();
+// Installs the SIGINT/SIGTERM handlers. Until the trial's set-up is over (in_setup() false) a signal ends
+// the process at once (exit 128 + signal): nothing moves and nothing is recorded yet.
 void install_signal_handlers();
+std::atomic<bool>& in_setup();
 
 // The folder shipped assets are found in: $HAPTEL_ASSET_DIR, else <exe>/../assets (build tree), else
 // <exe>/../share/haptel/assets (installed).

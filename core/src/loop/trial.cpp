@@ -215,6 +215,7 @@ void describe_config(const Trial& trial, log::TrialSummary& summary) {
 }  // namespace
 
 int set_up_trial(const RunOptions& options, Trial& trial, log::TrialSummary& summary, std::string& error) {
+  in_setup().store(true);
   try {
     load_config(options, trial);
     trial.host = make_host(options, trial);
@@ -242,6 +243,8 @@ int set_up_trial(const RunOptions& options, Trial& trial, log::TrialSummary& sum
             std::to_string(period_s) + " s): nothing would run";
     return kExitUsage;
   }
+  // From here a signal is the loop's to handle: the key clutch changes the terminal, activation moves the arm.
+  in_setup().store(false);
   make_key_clutch(options, trial);
   return kExitOk;
 }

@@ -16,6 +16,12 @@ namespace haptel::scene {
 namespace {
 // A scene of a few hundred objects is a few hundred kilobytes.
 constexpr std::size_t kMaxSceneBytes = std::size_t{4} << 20;
+// The world a scene may describe: what a simulation builds in reasonable time, around a robot arm.
+constexpr std::size_t kMaxObjects = 500;
+constexpr double kWorldHalfSize = 10.0;                          // m: |x|, |y|, |z| of every position
+constexpr double kMaxDimension = 10.0;                           // m: a box's extent, a radius, a height
+constexpr double kMaxMass = 1000.0;                              // kg
+constexpr double kMaxJointAngle = 2 * 3.141592653589793 + 1e-9;  // rad: a UR joint turns ±2π
 }  // namespace
 
 namespace {
@@ -123,6 +129,8 @@ Eigen::Isometry3d read_pose(const Where& w, const YAML::Node& node, const std::s
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   if (!node["xyz"]) w.fail(node, field, "missing 'xyz' (the centre in B, m)");
   T.translation() = read_vec3(w, node["xyz"], field + ".xyz");
+  if (!(T.translation().cwiseAbs().maxCoeff() <= kWorldHalfSize))
+    w.fail(node["xyz"], field + ".xyz", "expected a position within ±10 m of the base");
   if (node["rpy"]) {
     const Eigen::Vector3d rpy = read_vec3(w, node["rpy"], field + ".rpy");
     T.linear() =
@@ -163,7 +171,8 @@ Eigen::Vector3d read_size(const Where& w, const YAML::Node& node, const std::str
   }
   const int n = shape == Shape::Box ? 3 : shape == Shape::Cylinder ? 2 : 1;
   for (int i = 0; i < n; ++i)
-    if (!(size[i] > 0.0)) w.fail(node, field, "every dimension must be positive");
+    if (!(size[i] > 0.0 && size[i] <= kMaxDimension))
+      w.fail(node, field, "every dimension must be positive and at most 10 m");
   return size;
 }
 
@@ -193,7 +202,8 @@ SceneObject read_object(const Where& w, const YAML::Node& node, const std::strin
     if (o.is_static)
       w.fail(node["mass"], field + ".mass", "a static object has no mass; remove 'mass' or set static: false");
     o.mass_kg = read_number(w, node["mass"], field + ".mass");
-    if (!(o.mass_kg > 0.0)) w.fail(node["mass"], field + ".mass", "expected a positive mass in kg");
+    if (!(o.mass_kg > 0.0 && o.mass_kg <= kMaxMass))
+      w.fail(node["mass"], field + ".mass", "expected a positive mass of at most 1000 kg");
   } else if (!o.is_static) {
     o.mass_kg = o.material.density * o.volume();
   }
@@ -334,6 +344,8 @@ Scene parse_scene(const std::string& yaml_text, const std::string& file) {
     check_keys(w, r, "robot", {"q0"});
     if (r["q0"]) {
       const auto q = read_numbers(w, r["q0"], "robot.q0", 6, 6);
+      for (double angle : q)
+        if (!(std::abs(angle) <= kMaxJointAngle)) w.fail(r["q0"], "robot.q0", "expected joint angles within ±2π rad");
       std::array<double, 6> q0{};
       for (std::size_t i = 0; i < 6; ++i) q0[i] = q[i];
       s.q0 = q0;
@@ -343,6 +355,8 @@ Scene parse_scene(const std::string& yaml_text, const std::string& file) {
   std::set<std::string> names{"table"};
   if (const YAML::Node objs = root["objects"]) {
     if (!objs.IsSequence()) w.fail(objs, "objects", "expected a list of objects");
+    if (objs.size() > kMaxObjects)
+      w.fail(objs, "objects", std::to_string(objs.size()) + " objects, more than the 500 a scene may have");
     for (std::size_t i = 0; i < objs.size(); ++i) {
       const std::string field = "objects[" + std::to_string(i) + "]";
       SceneObject o = read_object(w, objs[i], field, "hard");

@@ -87,6 +87,26 @@ TEST(SceneFile, ErrorsNameTheFileTheLineTheFieldAndWhatWasExpected) {
       std::string::npos);
 }
 
+TEST(SceneFile, AWorldBeyondItsBoundsIsRefused) {
+  const std::string box = "{name: a, shape: box, size: [0.1, 0.1, 0.1], pose: {xyz: [0.5, 0, 0.05]}}";
+  EXPECT_NE(error_of("objects:\n  - {name: a, shape: box, size: [1e30, 1, 1], pose: {xyz: [0, 0, 0]}}\n")
+                .find("s.yaml:2: objects[0].size: every dimension must be positive and at most 10 m"),
+            std::string::npos);
+  EXPECT_NE(error_of("objects:\n  - {name: a, shape: sphere, size: [0.1], pose: {xyz: [1e300, 0, 0]}}\n")
+                .find("objects[0].pose.xyz: expected a position within ±10 m of the base"),
+            std::string::npos);
+  EXPECT_NE(error_of("objects:\n  - {name: a, shape: sphere, size: [0.1], pose: {xyz: [0, 0, 1]}, mass: 1e30}\n")
+                .find("objects[0].mass: expected a positive mass of at most 1000 kg"),
+            std::string::npos);
+  EXPECT_NE(error_of("robot: {q0: [1e10, 0, 0, 0, 0, 0]}\n").find("robot.q0: expected joint angles within ±2π rad"),
+            std::string::npos);
+  std::string many = "objects:\n";
+  for (int i = 0; i < 501; ++i)
+    many += "  - {name: o" + std::to_string(i) + ", shape: sphere, size: [0.01], pose: {xyz: [0, 0, 1]}}\n";
+  EXPECT_NE(error_of(many).find("objects: 501 objects, more than the 500 a scene may have"), std::string::npos);
+  EXPECT_EQ(error_of("objects:\n  - " + box + "\n"), "");
+}
+
 TEST(SceneFile, ShippedScenesLoad) {
   for (const char* name : {"soft_target_a", "soft_target_b", "hard_target_a", "hard_target_b", "validation_fig6"}) {
     const Scene s = load_scene(asset(std::string("scenes/") + name + ".yaml"));

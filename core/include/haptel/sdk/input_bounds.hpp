@@ -14,7 +14,7 @@
 namespace haptel::sdk {
 
 inline constexpr std::size_t kMaxTextInputBytes = std::size_t{16} << 20;  // the shipped URDF is 20 KB
-inline constexpr int kMaxNesting = 100;       // URDF nests 4 levels, a scene file 5
+inline constexpr int kMaxNesting = 100;                                   // URDF nests 4 levels, a scene file 5
 inline constexpr std::size_t kMaxIndent = 200;  // columns of a YAML line's indentation (its block nesting)
 
 struct InputBoundsError : std::runtime_error {
@@ -83,8 +83,10 @@ inline int bracket_nesting(std::string_view text, bool hash_comments) {
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (quote != 0) {
-      if (c == '\\' && quote == '"') ++i;
-      else if (c == quote) quote = 0;
+      if (c == '\\' && quote == '"')
+        ++i;
+      else if (c == quote)
+        quote = 0;
     } else if (c == '"' || (c == '\'' && hash_comments)) {
       quote = c;
     } else if (c == '#' && hash_comments) {
