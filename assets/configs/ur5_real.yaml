@@ -16,6 +16,7 @@ haptics:
 scene: scenes/soft_target_a.yaml
 estimation:
   estimator: momentum_observer
+  bias_samples: 13           # the wrist sensor's bias: the mean over 0.1 s at 125 Hz, the robot still
 robot:
   urdf: urdf/ur5.urdf
 run:

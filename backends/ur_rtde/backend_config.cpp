@@ -44,6 +44,8 @@ constexpr haptel_param_spec kParams[] = {
      "read_state returns E_TIMEOUT when the newest Net F/T record is older than this"},
     {"ft_link_error_hold_s", HAPTEL_PARAM_NUMBER, "s", "0.05",
      "records whose status has only the network/RDT communication bits are skipped; longer than this, a fault"},
+    {"ft_box_bias", HAPTEL_PARAM_BOOL, "", "false",
+     "at configure, tare the sensor with the box's own bias command (RDT 0x0042), before the estimator takes its bias"},
     {"ft_reset_latch", HAPTEL_PARAM_BOOL, "", "true",
      "reset the box's latched threshold monitor (status 0x80010000) with RDT command 0x0041, at most once a second"},
 };
@@ -123,6 +125,7 @@ BackendConfig parse_config(const sdk::Params& p) {
   c.ft_timeout_s = positive(p, "ft_timeout_s");
   c.netft.link_error_hold_s = positive(p, "ft_link_error_hold_s");
   c.netft.reset_latch = p.boolean("ft_reset_latch");
+  c.ft_box_bias = p.boolean("ft_box_bias");
   return c;
 }
 

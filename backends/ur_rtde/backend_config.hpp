@@ -25,6 +25,7 @@ struct BackendConfig {
   NetftConfig netft;
   bool ft_read_calibration = true;  // cfgcpf/cfgcpt/units from http://ft_host:ft_http_port/netftapi2.xml
   uint16_t ft_http_port = 80;
+  bool ft_box_bias = false;   // tare with RDT 0x0042 at configure
   double ft_timeout_s = 0.1;  // newest record older than this -> E_TIMEOUT; also the wait for the first one
 };
 

@@ -46,6 +46,18 @@ NetftSample NetftClient::latest() const {
   return latest_;
 }
 
+bool NetftClient::bias_box(double timeout_s) {
+  send_command(netft::kSetBias);
+  // A record that left the box after the command: one more than a network round trip later.
+  const int64_t sent = net::monotonic_ns() + 2'000'000;
+  const int64_t deadline = net::monotonic_ns() + to_ns(timeout_s);
+  while (net::monotonic_ns() < deadline) {
+    if (latest().rx_ns > sent) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return false;
+}
+
 void NetftClient::send_command(uint16_t command) {
   const auto req = netft::request(command, 0);
   // UDP: a lost request is retried by run(); an error here (e.g. ECONNREFUSED from an earlier ICMP) is not

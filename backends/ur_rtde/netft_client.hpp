@@ -52,6 +52,9 @@ class NetftClient {
   // Waits until the first record arrives; false on timeout.
   bool wait_first(double timeout_s);
   NetftSample latest() const;
+  // Tares the sensor with the box's own bias command (RDT 0x0042) and waits until a record taken after it
+  // arrives; false when none does within timeout_s.
+  bool bias_box(double timeout_s);
   // The first status word that was a fault, or a link error that outlasted link_error_hold_s (latched);
   // 0 while healthy.
   uint32_t fault_status() const { return fault_status_.load(); }

@@ -327,6 +327,11 @@ class UrRtdeBackend final : public sdk::Backend {
       return fail(HAPTEL_E_TIMEOUT,
                   "no RDT record from Net F/T " + ft.host + ":" + std::to_string(ft.port) + " within " +
                       std::to_string(std::max(cfg_.ft_timeout_s, cfg_.rtde.connect_timeout_s)) + " s");
+    if (cfg_.ft_box_bias) {
+      if (!ft_->bias_box(std::max(cfg_.ft_timeout_s, cfg_.rtde.connect_timeout_s)))
+        return fail(HAPTEL_E_TIMEOUT, "no Net F/T record after the box's bias command (0x0042)");
+      host_.info("Net F/T " + ft.host + ": tared with the box's bias command (0x0042)");
+    }
     return HAPTEL_OK;
   }
 

@@ -93,7 +93,10 @@ void NetftEmulator::run() {
         } else if (command == 0x0041) {
           ++snap_.latch_resets;  // the threshold monitor's latch: its bit (and the summary's) clears
           if (status_ == 0x80010000u) status_ = 0;
-        } else if (command != 0x0042) {
+        } else if (command == 0x0042) {
+          bias_ = counts_;  // the box's software bias: later records read relative to now
+          ++snap_.bias_commands;
+        } else {
           snap_.protocol_errors.push_back("unsupported RDT command " + std::to_string(command));
         }
       } else if (n > 0) {
@@ -141,8 +144,7 @@ void NetftEmulator::run() {
         put32(rec, next_seq_);
         put32(rec + 4, ft_seq_);
         put32(rec + 8, status_);
-        for (int i = 0; i < 6; ++i)
-          put32(rec + 12 + 4 * i, static_cast<uint32_t>(counts_[static_cast<std::size_t>(i)]));
+        for (std::size_t k = 0; k < 6; ++k) put32(rec + 12 + 4 * k, static_cast<uint32_t>(counts_[k] - bias_[k]));
         sockaddr_in to{};
         std::memcpy(&to, peer_.data(), sizeof to);
         (void)::sendto(udp_, rec, sizeof rec, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);

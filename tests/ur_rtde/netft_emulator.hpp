@@ -1,8 +1,8 @@
 // An ATI Net F/T box on 127.0.0.1 for tests: RDT over UDP (the 8-byte request, 36-byte records streamed
 // to whoever sent the last start command, rdt_sequence +1 per record of a request) and the web server's
 // /netftapi2.xml (cfgcpf, cfgcpt, scfgfu, scfgtu). Faults to inject: a gap in rdt_sequence, a status
-// word (command 0x0041 clears a latched threshold monitor, 0x80010000), silence. Independent of the
-// backend's codec.
+// word (command 0x0041 clears a latched threshold monitor, 0x80010000), silence. Command 0x0042 biases it
+// (records then read relative to the counts of that moment). Independent of the backend's codec.
 #pragma once
 
 #include <array>
@@ -29,7 +29,8 @@ struct NetftSnapshot {
   uint64_t records_sent = 0;
   uint32_t last_rdt_sequence = 0;
   bool streaming = false;
-  int latch_resets = 0;  // 0x0041 commands received
+  int latch_resets = 0;   // 0x0041 commands received
+  int bias_commands = 0;  // 0x0042
   int http_requests = 0;
   std::string last_http_request_line;
 };
@@ -63,7 +64,7 @@ class NetftEmulator {
   std::thread thread_;
   bool quit_ = false, silent_ = false, have_peer_ = false;
   std::array<uint8_t, 16> peer_{};  // sockaddr_in of the streaming client
-  std::array<int32_t, 6> counts_{};
+  std::array<int32_t, 6> counts_{}, bias_{};
   uint32_t status_ = 0, next_seq_ = 1, ft_seq_ = 0, skip_ = 0;
   NetftSnapshot snap_;
 };

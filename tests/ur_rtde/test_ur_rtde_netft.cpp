@@ -194,6 +194,25 @@ TEST(UrRtdeNetft, APassingLinkErrorSkipsItsRecordsAndALastingOneIsAFault) {
   EXPECT_NE(p.error().find("RDT communication error"), std::string::npos) << p.error();
 }
 
+TEST(UrRtdeNetft, TheBoxsOwnBiasTaresTheReadingAtConfigure) {
+  RtdeEmulator robot;
+  NetftEmulator box;
+  box.set_counts({0, 0, -4905000, 0, 0, 0});  // 4.905 N along -z at 1e6 counts/N
+  UrRtdePlugin plain(params_for(robot, box));
+  ASSERT_EQ(plain.configure(), HAPTEL_OK) << plain.error();
+  EXPECT_NEAR(plain.read_ok().w_S[2], -4.905, 1e-9);
+  EXPECT_EQ(box.snapshot().bias_commands, 0);
+
+  RtdeEmulator robot2;
+  NetftEmulator box2;
+  box2.set_counts({0, 0, -4905000, 0, 0, 0});
+  UrRtdePlugin tared(params_for(robot2, box2, {{"ft_box_bias", "true"}}));
+  ASSERT_EQ(tared.configure(), HAPTEL_OK) << tared.error();
+  EXPECT_EQ(box2.snapshot().bias_commands, 1);
+  EXPECT_NEAR(tared.read_ok().w_S[2], 0.0, 1e-9);
+  EXPECT_TRUE(tared.logged("tared with the box's bias command (0x0042)"));
+}
+
 TEST(UrRtdeNetft, SilentSensorIsATimeout) {
   RtdeEmulator robot;
   NetftEmulator box;

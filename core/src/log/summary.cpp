@@ -54,6 +54,7 @@ void write_summary(const std::string& path, const TrialSummary& s) {
   j["max_f_w_norm"] = s.max_f_w_norm;
   j["true_max_tau_k_norm"] = optional_number(s.true_max_tau_k_norm);
   j["true_max_f_w_norm"] = optional_number(s.true_max_f_w_norm);
+  j["wrist_bias"] = {{"samples", s.wrist_bias_samples}, {"w_S", s.wrist_bias_S}};
   nlohmann::json frames = nlohmann::json::object();
   for (const auto& [site, n] : s.haptic_frames) frames[site] = n;
   j["haptic_frames"] = frames;

@@ -2,6 +2,7 @@
 // kept time, and the outcome. README.md "Trial output" documents every key.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <utility>
@@ -43,6 +44,9 @@ struct TrialSummary {
   // Paper Fig. 9 metrics, from the estimates and (simulation) from the true contact forces.
   double max_tau_k_norm = 0, max_f_w_norm = 0;
   std::optional<double> true_max_tau_k_norm, true_max_f_w_norm;
+  // The wrist sensor's bias the estimates subtract (S, N and N·m) and how many readings it averages.
+  std::array<double, 6> wrist_bias_S{};
+  int wrist_bias_samples = 0;
   std::vector<std::pair<std::string, unsigned long long>> haptic_frames;  // frames sent per site
   int exit_code = 0;
 };

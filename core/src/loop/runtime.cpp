@@ -364,6 +364,9 @@ void summarize(const Trial& t, const Loop& loop, const Ending& ending, Clock::ti
   summary.outcome = outcome_name(ending.outcome);
   summary.outcome_detail = ending.detail;
   if (loop.monitor().done()) summary.completion_time_s = loop.monitor().completion_time_s();
+  const stages::WristBias bias = t.pipeline->wrist_bias();
+  for (int i = 0; i < 6; ++i) summary.wrist_bias_S[static_cast<std::size_t>(i)] = bias.w_S[i];
+  summary.wrist_bias_samples = bias.samples;
   summary.max_tau_k_norm = loop.maxima().tau_k;
   summary.max_f_w_norm = loop.maxima().f_w;
   if (t.ground_truth && t.ground_truth->forces_known()) {

@@ -81,6 +81,7 @@ struct Pipeline::Impl {
   ContactLocator make_locator() const;
   void kinematics(const Vector6& q, EstimatorInput& in) const;
   void start(const haptel_robot_state& s);
+  void add_bias_sample(const Vector6& w_S, const Matrix3d& R_B_S);
   CycleResult unreadable_state(const haptel_robot_state& s);
   ContactEstimate estimate(EstimatorInput& in, double dt, Vector6& residual);
   HapticChannels haptic_channels(const ContactEstimate& est) const;
@@ -101,7 +102,9 @@ struct Pipeline::Impl {
   Isometry3d T_E_S = Isometry3d::Identity();
   bool started = false;
   bool bias_requested = false;
-  double g_r = 0.0;  // hand closure command, held while tracking is lost
+  Vector6 bias_sum_S = Vector6::Zero();  // of the readings taken so far into the bias
+  int bias_taken = 0;                    // how many; the bias is complete at cfg.bias_samples
+  double g_r = 0.0;                      // hand closure command, held while tracking is lost
 };
 
 Pipeline::Impl::Impl(const PipelineConfig& config, const model::RobotModel& m)
@@ -184,16 +187,23 @@ void Pipeline::Impl::start(const haptel_robot_state& s) {
   const Vector6 q = vec6(s.q);
   const Vector6 qd = vec6(s.qd);
   const Vector6 w_S = vec6(s.w_S);
-  if (q.allFinite() && w_S.allFinite() && cfg.bias_on_start) {
-    const Isometry3d T_B_S = model.pose(model::Frame::Tip, q) * T_E_S;
-    estimator.capture_bias(w_S, T_B_S.linear());
-  }
+  // The bias is taken from this state's cycle on (estimate()), before anything is estimated from it.
+  bias_taken = q.allFinite() && w_S.allFinite() && cfg.bias_on_start ? 0 : cfg.bias_samples;
   if (observer) observer->reset(q, qd);
   clutch = Clutch{};
   g_r = std::isfinite(s.g_r_measured) ? std::clamp(s.g_r_measured, 0.0, 1.0) : 0.0;
   bias_requested = false;
   hand_inertia.reset();
   started = true;
+}
+
+// One more reading into the bias: the bias so far is the mean of the readings taken (Eq. 8's bias, each
+// reading less the hand's weight at its pose).
+void Pipeline::Impl::add_bias_sample(const Vector6& w_S, const Matrix3d& R_B_S) {
+  estimator.capture_bias(w_S, R_B_S);
+  bias_sum_S = bias_taken == 0 ? estimator.bias() : Vector6(bias_sum_S + estimator.bias());
+  ++bias_taken;
+  if (bias_taken > 1) estimator.set_bias(bias_sum_S / bias_taken);
 }
 
 // Nothing downstream of an unreadable state can be trusted: stop, estimate nothing.
@@ -231,9 +241,10 @@ ContactEstimate Pipeline::Impl::estimate(EstimatorInput& in, double dt, Vector6&
     hand_inertia_band_N = h.band_N;
   }
   if (bias_requested) {
-    estimator.capture_bias(in.w_S, in.T_B_S.linear());
+    bias_taken = 0;
     bias_requested = false;
   }
+  if (bias_taken < cfg.bias_samples) add_bias_sample(in.w_S, in.T_B_S.linear());
   ContactEstimate est;
   estimator.estimate(in, est);
   residual = Vector6::Constant(kNaN);
@@ -307,6 +318,8 @@ Pipeline::~Pipeline() = default;
 void Pipeline::start(const haptel_robot_state& s) { impl_->start(s); }
 
 void Pipeline::request_bias() { impl_->bias_requested = true; }
+
+WristBias Pipeline::wrist_bias() const { return {impl_->estimator.bias(), impl_->bias_taken}; }
 
 CycleResult Pipeline::cycle(const haptel_robot_state& s, const haptel_hand_sample& hand, double dt_s) {
   Impl& m = *impl_;

@@ -44,6 +44,12 @@ struct CycleResult {
   char safety_detail[96] = {};  // why, for the summary
 };
 
+// The wrist sensor's bias the estimator subtracts (Eq. 8), in S, and how many readings it is the mean of.
+struct WristBias {
+  Vector6 w_S = Vector6::Zero();
+  int samples = 0;
+};
+
 class Pipeline {
  public:
   // Throws std::invalid_argument when `model` was built with another hand or gravity than `config`, or
@@ -54,8 +60,9 @@ class Pipeline {
   void start(const haptel_robot_state& s);
   // One control cycle of period dt_s.
   CycleResult cycle(const haptel_robot_state& s, const haptel_hand_sample& hand, double dt_s);
-  // Takes the wrist sensor's bias again at the next cycle (the hand must be unloaded then).
+  // Takes the wrist sensor's bias again from the next cycle (the hand must be unloaded then).
   void request_bias();
+  WristBias wrist_bias() const;
 
  private:
   struct Impl;

@@ -26,6 +26,7 @@ struct PipelineConfig {
   MomentumObserverConfig observer;
   ContactLocatorConfig locator;  // the contact_point map
   bool bias_on_start = true;
+  int bias_samples = 1;  // the bias: the mean of this many readings
   HapticMapConfig haptic;
   HapticHold hold = HapticHold::PeakHold;
   SafetyConfig safety;

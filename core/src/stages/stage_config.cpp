@@ -103,6 +103,7 @@ PipelineConfig read_pipeline_config(const config::Values& v) {
   c.observer.gain = positive(v, "estimation.observer_gain");
   c.observer.pulse_accel = positive(v, "estimation.observer_pulse_accel", true);
   c.bias_on_start = v.boolean("estimation.bias_on_start");
+  c.bias_samples = static_cast<int>(v.integer("estimation.bias_samples"));
   // robot (the hand enters Eq. 7-8; r_H is set from hand_cog by the pipeline, which knows T_S_E)
   c.estimation.hand_mass = positive(v, "robot.hand_mass", true);
   c.hand_cog_E = fixed_list<3>(v, "robot.hand_cog");

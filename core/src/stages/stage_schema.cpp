@@ -94,6 +94,10 @@ constexpr config::SchemaEntry kStageSchema[] = {
      "a_cog| of the hand force, so a sudden stop is no hand contact"},
     {"estimation.bias_on_start", HAPTEL_PARAM_BOOL, "", "true",
      "take the F/T sensor bias at start-up (hand unloaded), as Sec. III-B.1 requires"},
+    {"estimation.bias_samples", HAPTEL_PARAM_INT, "", "1",
+     "the bias is the mean of this many cycles' readings from start-up (or a bias request), the robot still: 1 is "
+     "one reading, as the paper; more averages the sensor's noise out (ours)",
+     "[1, 10000]"},
 
     // ---- haptic map: paper Sec. III-B.3, Eq. 14 ----
     {"haptic_map.threshold", HAPTEL_PARAM_NUMBER, "N", "5",

@@ -444,3 +444,31 @@ TEST_F(PipelineUr5, AModelWithAnotherHandIsRefused) {
   const RobotModel heavier(spec);
   EXPECT_NO_THROW(make_pipeline(values, heavier));
 }
+
+TEST_F(PipelineUr5, TheBiasIsTheMeanOfItsReadingsThenStaysUntilRequestedAgain) {
+  Fig6 fig(model);
+  const double offsets[] = {0.3, -0.6, 0.9, 5.0};  // the sensor's reading of f_x drifting, then a push
+  auto run = [&](int samples, bool request_after = false) {
+    values.set("estimation.bias_samples", std::to_string(samples));
+    const auto dut = make_pipeline(values, model);
+    dut->start(fig.state(Loads{}));
+    for (double off : offsets) {
+      haptel_robot_state s = fig.state(Loads{});
+      s.w_S[0] += off;
+      (void)dut->cycle(s, idle_hand(), 0.008);
+    }
+    if (request_after) {
+      dut->request_bias();
+      haptel_robot_state s = fig.state(Loads{});
+      (void)dut->cycle(s, idle_hand(), 0.008);
+    }
+    return dut->wrist_bias();
+  };
+  const WristBias one = run(1), three = run(3), again = run(1, true);
+  EXPECT_EQ(one.samples, 1);
+  EXPECT_EQ(three.samples, 3);
+  // Same pose each time, so the bias differs only by the offsets: mean of the first three vs the first.
+  EXPECT_NEAR(three.w_S[0] - one.w_S[0], (0.3 - 0.6 + 0.9) / 3 - 0.3, 1e-12);
+  for (int i = 1; i < 6; ++i) EXPECT_NEAR(three.w_S[i], one.w_S[i], 1e-12);
+  EXPECT_NEAR(again.w_S[0] - one.w_S[0], -0.3, 1e-12);  // a new bias from the reading without offset
+}
