@@ -64,9 +64,17 @@ TEST_P(GoldenLog, TrialWritesTheRecordedBytes) {
                                " run" + golden.args + " -q --out '" + out.string() + "' 2>&1");
   ASSERT_EQ(run.code, 0) << run.out;
   ASSERT_FALSE(golden.sha256.empty());
-  for (const auto& [file, digest] : golden.sha256)
-    EXPECT_EQ(sha256_of(out / file), digest) << GetParam() << ": " << file << " differs from the recorded run";
-  fs::remove_all(out);
+  bool all_equal = true;
+  for (const auto& [file, digest] : golden.sha256) {
+    const std::string got = sha256_of(out / file);
+    all_equal = all_equal && got == digest;
+    EXPECT_EQ(got, digest) << GetParam() << ": " << file << " differs from the recorded run ("
+                           << (fs::exists(out / file) ? std::to_string(fs::file_size(out / file)) + " bytes"
+                                                      : "missing")
+                           << "); the run said:\n"
+                           << run.out;
+  }
+  if (all_equal) fs::remove_all(out);  // else kept, for a look at what differs
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedTrials, GoldenLog, testing::Values("default", "study", "fake"));

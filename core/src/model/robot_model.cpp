@@ -2,12 +2,12 @@
 // tree into one KDL chain, and preallocated KDL solvers answer every query without touching the heap.
 // kdl_parser is deliberately not used: it drags in ROS 1 (see ../shared/design/build-notes.md).
 #include "model/robot_model.hpp"
-#include "haptel/sdk/input_bounds.hpp"
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +22,8 @@
 #include <limits>
 #include <mutex>
 #include <sstream>
+
+#include "haptel/sdk/input_bounds.hpp"
 
 namespace haptel::model {
 namespace {
@@ -172,6 +174,21 @@ std::string read_file(const std::string& path) {
   }
 }
 
+// Why a link's inertial is not a body's, "" when it is one: finite; on a link a joint moves, a declared
+// <inertial> has a mass > 0 (a massless link leaves the element out); a rotational inertia whose
+// principal moments are >= 0. (The triangle inequality between them is not asked: hand-written URDFs,
+// this project's test models among them, often break it, and the dynamics stay well defined.)
+std::string inertial_problem(const urdf::Link& link, const LinkInertial& in, bool moved) {
+  if (!std::isfinite(in.mass) || in.mass < 0 || !in.I_cog.allFinite() || !in.cog.allFinite())
+    return "<inertial> needs a finite mass >= 0 and finite inertia and origin";
+  if (moved && link.inertial && !(in.mass > 0))
+    return "<inertial> has mass 0 on a link a joint moves (give its mass, or leave <inertial> out for a massless link)";
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(in.I_cog).eigenvalues();
+  const double tol = 1e-9 * std::max(1.0, moments.cwiseAbs().maxCoeff());
+  if (moments.minCoeff() < -tol) return "<inertia> is not positive semi-definite (a principal moment is negative)";
+  return "";
+}
+
 }  // namespace
 
 struct RobotModel::Impl {
@@ -309,15 +326,18 @@ RobotModel::RobotModel(const ModelSpec& spec) : impl_(std::make_unique<Impl>()) 
         lim.velocity_rad_s = joint->limits->velocity;
         lim.effort_Nm = joint->limits->effort;
       }
+      if (lim.lower_rad > lim.upper_rad)
+        fail(path, where + "<limit> lower " + std::to_string(lim.lower_rad) + " is above upper " +
+                       std::to_string(lim.upper_rad));
+      if (lim.velocity_rad_s < 0 || lim.effort_Nm < 0) fail(path, where + "<limit> velocity and effort must be >= 0");
       m.limits.push_back(lim);
       joint_index = n_moving++;
     }
     LinkInertial inertial = inertial_of(*link);
-    if (!std::isfinite(inertial.mass) || inertial.mass < 0 || !inertial.I_cog.allFinite() ||
-        !inertial.cog.allFinite()) {
+    if (const std::string why = inertial_problem(*link, inertial, joint->type != urdf::Joint::FIXED); !why.empty()) {
       const int link_line = lines.line_of("link", link->name);
       fail(path, (link_line > 0 ? "line " + std::to_string(link_line) + " " : std::string()) + "link '" + link->name +
-                     "': <inertial> needs a finite mass >= 0 and finite inertia and origin");
+                     "': " + why);
     }
     if (link->name == tip && spec.hand_mass_kg >= 0.0) {
       // The hand is configuration: its mass and CoG replace the URDF's, and its rotational inertia

@@ -641,6 +641,25 @@ TEST(RobotModelErrors, MalformedInertialIsAnErrorNotAZeroMass) {
   EXPECT_EQ(console, "");
 }
 
+TEST(RobotModelErrors, PhysicallyImpossibleLinksAndLimitsAreRefusedNamingThem) {
+  TempDir dir;
+  const std::string base = two_link_urdf(true);
+  const auto error_with = [&](const std::string& from, const std::string& to, const std::string& file) {
+    std::string text = base;
+    EXPECT_NE(text.find(from), std::string::npos) << from;
+    text.replace(text.find(from), from.size(), to);
+    return error_of(two_link_spec(dir.write(file, text)));
+  };
+  const std::string zero_mass = error_with(R"(<mass value="3")", R"(<mass value="0")", "zero_mass.urdf");
+  EXPECT_NE(zero_mass.find("link 'l1': <inertial> has mass 0 on a link a joint moves"), std::string::npos) << zero_mass;
+  const std::string negative = error_with(R"(<inertia ixx="0.001")", R"(<inertia ixx="-0.5")", "negative.urdf");
+  EXPECT_NE(negative.find("link 'l1': <inertia> is not positive semi-definite"), std::string::npos) << negative;
+  const std::string inverted = error_with(R"(<limit lower="-3" upper="3" velocity="2" effort="100"/>)",
+                                          R"(<limit lower="3" upper="-3" velocity="2" effort="100"/>)", "limits.urdf");
+  EXPECT_NE(inverted.find("joint 'j1': <limit> lower 3.000000 is above upper -3.000000"), std::string::npos)
+      << inverted;
+}
+
 TEST(RobotModelErrors, UnknownLinksAndWrongChains) {
   TempDir dir;
   const std::string path = dir.write("two_link.urdf", two_link_urdf(true));
