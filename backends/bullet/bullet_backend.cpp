@@ -22,6 +22,7 @@
 #include "async_camera.hpp"  // the wrist camera: its own thread, its module loaded on demand
 #include "backend_config.hpp"
 #include "haptel/scene/scene.hpp"
+#include "haptel/sdk/output_file.hpp"
 #include "haptel/sdk/plugin.hpp"
 #include "haptel/sdk/random.hpp"
 #include "joint_friction.hpp"
@@ -444,9 +445,11 @@ class BulletBackend final : public sdk::Backend {
     host_.info(line);
     // Also beside the trial's other outputs, for tools that time whole trials (haptel bench sim --runtime).
     if (!host_.out_dir().empty()) {
-      if (std::FILE* f = std::fopen((fs::path(host_.out_dir()) / "bullet_profile.txt").string().c_str(), "w")) {
-        std::fprintf(f, "%s\n", line);
-        std::fclose(f);
+      try {
+        sdk::write_file_atomically((fs::path(host_.out_dir()) / "bullet_profile.txt").string(),
+                                   std::string(line) + "\n");
+      } catch (const sdk::OutputFileError& e) {
+        host_.warn(e.what());
       }
     }
   }

@@ -23,6 +23,7 @@
 
 #include "armband_display.hpp"
 #include "frame_ring.hpp"
+#include "haptel/sdk/output_file.hpp"
 #include "haptel/sdk/plugin.hpp"
 
 namespace haptel::virtual_armband {
@@ -126,8 +127,11 @@ class VirtualArmband final : public sdk::HapticDevice {
   haptel_status start() override {
     if (running_.load()) return HAPTEL_OK;
     if (!csv_path_.empty() && csv_ == nullptr) {
-      csv_ = std::fopen(csv_path_.c_str(), "w");
-      if (csv_ == nullptr) return fail(HAPTEL_E_IO, "cannot create " + csv_path_ + ": " + std::strerror(errno));
+      try {
+        csv_ = sdk::open_output_file(csv_path_);  // a regular file: no link followed, no FIFO waited on
+      } catch (const sdk::OutputFileError& e) {
+        return fail(HAPTEL_E_IO, e.what());
+      }
       std::fputs("t,site,m1,m2,m3,m4\n", csv_);
     }
     quit_ = false;

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "haptel/sdk/output_file.hpp"
+
 namespace haptel::op {
 
 void DecisionLog::add(double t_s, const std::string& event, const std::string& detail) {
@@ -16,9 +18,11 @@ void DecisionLog::add(double t_s, const std::string& event, const std::string& d
 }
 
 bool DecisionLog::write(const std::string& path, std::string& why) const {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) {
-    why = path + ": " + std::strerror(errno);
+  std::FILE* f = nullptr;
+  try {
+    f = sdk::open_output_file(path);  // a regular file: no link followed, no FIFO waited on
+  } catch (const sdk::OutputFileError& e) {
+    why = e.what();
     return false;
   }
   bool ok = std::fputs("t_s,event,detail\n", f) >= 0;

@@ -70,6 +70,18 @@ TEST_F(TrialOutput, ForceRemovesALinkNotWhatItPointsTo) {
   EXPECT_FALSE(fs::is_symlink(out / "log.csv"));
 }
 
+TEST_F(TrialOutput, APlugInsOutputFileIsNotWrittenThroughALinkEither) {
+  const fs::path out = dir_ / "trial";
+  fs::create_directories(out);
+  const fs::path precious = dir_ / "precious.txt";
+  std::ofstream(precious) << "keep\n";
+  fs::create_symlink(precious, out / "haptics.csv");  // the virtual armband's file; no trial here yet
+  const auto r = run(out.string());
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("haptics.csv: is a symbolic link"), std::string::npos) << r.out;
+  EXPECT_EQ(text_of(precious), "keep\n");
+}
+
 TEST_F(TrialOutput, ALogThatCannotBeWrittenEndsTheTrialAsAFault) {
   const fs::path out = dir_ / "trial";
   // 64 KiB per file: log.csv fills it in its first 60 rows (0.5 s), summary.json fits. SIGXFSZ ignored:

@@ -10,13 +10,13 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "log/output_file.hpp"
+#include "haptel/sdk/output_file.hpp"
 
 namespace haptel::log {
 
 CsvLog::CsvLog(const std::string& path, double flush_period_s, std::size_t ring_rows)
     : flush_period_s_(flush_period_s), ring_(ring_rows), path_(path) {
-  file_ = open_output_file(path);
+  file_ = sdk::open_output_file(path);
   std::string header;
   const auto names = column_names();
   for (std::size_t i = 0; i < names.size(); ++i) {

@@ -20,7 +20,8 @@ namespace haptel::log {
 
 class CsvLog {
  public:
-  // Opens `path` (a regular file, log/output_file.hpp) and writes the header. Throws OutputError.
+  // Opens `path` (a regular file, haptel/sdk/output_file.hpp) and writes the header. Throws
+  // sdk::OutputFileError.
   // The writer drains the ring every 2 ms, so 2048 rows (2.6 MB) are seconds of headroom even for a
   // --fast loop; a bigger ring only costs start-up time (its pages are touched when it is zeroed).
   CsvLog(const std::string& path, double flush_period_s, std::size_t ring_rows = 2048);

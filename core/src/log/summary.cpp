@@ -1,7 +1,7 @@
 #include "log/summary.hpp"
 
 #include "haptel/sdk/input_bounds.hpp"
-#include "log/output_file.hpp"
+#include "haptel/sdk/output_file.hpp"
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -60,7 +60,7 @@ void write_summary(const std::string& path, const TrialSummary& s) {
   j["haptic_frames"] = frames;
   j["exit_code"] = s.exit_code;
 
-  write_file_atomically(path, j.dump(2) + "\n");
+  sdk::write_file_atomically(path, j.dump(2) + "\n");
 }
 
 std::string read_summary_text(const std::string& path) {

@@ -1,1 +1,1 @@
-haptel_add_test(test_log_files SOURCES test_output_file.cpp test_log_reader.cpp LIBRARIES haptel_log)
+haptel_add_test(test_log_files SOURCES test_log_reader.cpp LIBRARIES haptel_log)

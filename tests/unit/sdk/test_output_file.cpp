@@ -10,10 +10,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "log/output_file.hpp"
+#include "haptel/sdk/output_file.hpp"
 
 namespace fs = std::filesystem;
-using haptel::log::OutputError;
+using haptel::sdk::OutputFileError;
 
 namespace {
 
@@ -37,8 +37,8 @@ class OutputFile : public ::testing::Test {
 
 std::string error_of(const std::string& path) {
   try {
-    std::fclose(haptel::log::open_output_file(path));
-  } catch (const OutputError& e) {
+    std::fclose(haptel::sdk::open_output_file(path));
+  } catch (const OutputFileError& e) {
     return e.what();
   }
   return "(no error)";
@@ -49,7 +49,7 @@ std::string error_of(const std::string& path) {
 TEST_F(OutputFile, ANewFileIsCreatedAndAnOldOneTruncated) {
   const fs::path p = dir_ / "log.csv";
   std::ofstream(p) << "an earlier run's rows\n";
-  std::FILE* f = haptel::log::open_output_file(p.string());
+  std::FILE* f = haptel::sdk::open_output_file(p.string());
   std::fputs("t\n", f);
   std::fclose(f);
   EXPECT_EQ(text_of(p), "t\n");
@@ -79,13 +79,13 @@ TEST_F(OutputFile, AFolderIsRefused) {
 TEST_F(OutputFile, AnAtomicWriteReplacesTheWholeFileAndLeavesNoTemporary) {
   const fs::path p = dir_ / "summary.json";
   std::ofstream(p) << "{\"old\": true}\n";
-  haptel::log::write_file_atomically(p.string(), "{\"new\": true}\n");
+  haptel::sdk::write_file_atomically(p.string(), "{\"new\": true}\n");
   EXPECT_EQ(text_of(p), "{\"new\": true}\n");
   EXPECT_FALSE(fs::exists(dir_ / "summary.json.tmp"));
   // The temporary as a link to somewhere else: refused, the target and the old file untouched.
   std::ofstream(dir_ / "elsewhere") << "x\n";
   fs::create_symlink(dir_ / "elsewhere", dir_ / "summary.json.tmp");
-  EXPECT_THROW(haptel::log::write_file_atomically(p.string(), "{}\n"), OutputError);
+  EXPECT_THROW(haptel::sdk::write_file_atomically(p.string(), "{}\n"), OutputFileError);
   EXPECT_EQ(text_of(p), "{\"new\": true}\n");
   EXPECT_EQ(text_of(dir_ / "elsewhere"), "x\n");
 }
