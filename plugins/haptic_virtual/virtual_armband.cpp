@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <span>
@@ -187,7 +188,7 @@ class VirtualArmband final : public sdk::HapticDevice {
         cv_.wait_for(lock, kDrainPeriod, [this] { return quit_; });
         last_round = quit_;
       }
-      if (csv_ != nullptr) drain(batch);
+      if (csv_ != nullptr) drain(batch, last_round);
       if (display_) {
         const auto now = Clock::now();
         std::array<uint32_t, kSites> current{};
@@ -203,14 +204,27 @@ class VirtualArmband final : public sdk::HapticDevice {
   }
 
   // Writes every queued frame, the two sites merged in time order.
-  void drain(std::vector<FrameRecord>& batch) {
-    batch.clear();
+  // Writes the frames popped so far in time order (then site order), the same rows whatever the thread
+  // timing: the rings are popped one after the other while the host goes on writing, so a frame of a
+  // later ring can be newer than one the earlier ring still holds. Only frames older than every site's
+  // newest popped frame are written now (anything still in a ring is at least that new); the rest wait
+  // for the next round, and the last round writes all.
+  void drain(std::vector<FrameRecord>& pending, bool last_round) {
     FrameRecord r;
-    for (auto& ring : rings_)
-      while (ring.pop(r)) batch.push_back(r);
-    std::stable_sort(batch.begin(), batch.end(),
-                     [](const FrameRecord& a, const FrameRecord& b) { return a.t_ns < b.t_ns; });
-    for (const auto& f : batch) {
+    for (std::size_t s = 0; s < kSites; ++s)
+      while (rings_[s].pop(r)) {
+        pending.push_back(r);
+        newest_popped_[s] = r.t_ns;
+      }
+    int64_t cut = std::numeric_limits<int64_t>::max();
+    if (!last_round)
+      for (std::size_t s = 0; s < kSites; ++s) cut = std::min(cut, newest_popped_[s]);
+    std::stable_sort(pending.begin(), pending.end(), [](const FrameRecord& a, const FrameRecord& b) {
+      return a.t_ns != b.t_ns ? a.t_ns < b.t_ns : a.site < b.site;
+    });
+    std::size_t written = 0;
+    for (; written < pending.size() && (last_round || pending[written].t_ns < cut); ++written) {
+      const FrameRecord& f = pending[written];
       char t[32];
       if (f.t_ns >= 0)  // exact decimal seconds from the integer nanoseconds
         std::snprintf(t, sizeof t, "%lld.%09lld", static_cast<long long>(f.t_ns / 1'000'000'000),
@@ -220,7 +234,8 @@ class VirtualArmband final : public sdk::HapticDevice {
       std::fprintf(csv_, "%s,%s,%u,%u,%u,%u\n", t, kSiteNames[f.site], unsigned{f.motors[0]}, unsigned{f.motors[1]},
                    unsigned{f.motors[2]}, unsigned{f.motors[3]});
     }
-    if (!batch.empty()) std::fflush(csv_);
+    pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(written));
+    if (written > 0) std::fflush(csv_);
   }
 
   void draw(const std::array<uint32_t, kSites>& current, bool first) {
@@ -242,6 +257,9 @@ class VirtualArmband final : public sdk::HapticDevice {
   std::string csv_path_;
   std::FILE* csv_ = nullptr;
   std::array<FrameRing<kRingCapacity>, kSites> rings_;
+  // The time of the newest frame popped from each site's ring (the writer thread's); a site that never
+  // had a frame holds its rows back until the last round.
+  std::array<int64_t, kSites> newest_popped_{std::numeric_limits<int64_t>::min(), std::numeric_limits<int64_t>::min()};
   std::array<std::atomic<uint32_t>, kSites> latest_{};
   std::atomic<uint64_t> dropped_{0};
   std::atomic<bool> running_{false};

@@ -2,6 +2,10 @@
 // checks, and its live display (rendering checked character by character; auto mode on a real pty).
 #include <gtest/gtest.h>
 
+#include <thread>
+
+#include <chrono>
+
 #include <unistd.h>
 
 #include <fcntl.h>
@@ -90,6 +94,44 @@ TEST(VirtualArmband, RecordsEveryFrameWithItsTimeAndZerosAtStop) {
             "12.345000000,forearm,0,0,0,0\n"
             "12.345000000,upper_arm,0,0,0,0\n");
   EXPECT_EQ(dut.write(0, 0, {1, 1, 1, 1}), HAPTEL_E_STATE);
+}
+
+TEST(VirtualArmband, RowsAreInTimeOrderHoweverTheWriterThreadInterleaves) {
+  // Frames of both sites as fast as a loop in --fast mode sends them, while the plug-in's thread drains
+  // its two rings one after the other: the file must still be in time order, forearm before upper arm.
+  TempDir dir("haptel_virtual_order");
+  TestHost host;
+  host.set_out_dir(dir.path.string());
+  HapticInstance dut(library(), host, {{"display", "off"}});
+  ASSERT_TRUE(dut.ok()) << dut.create_error();
+  ASSERT_EQ(dut.start(), HAPTEL_OK) << dut.last_error();
+  // 20 µs a cycle for 0.4 s: every 20 ms drain meets a stream still flowing.
+  constexpr int kFrames = 20000;
+  for (int k = 0; k < kFrames; ++k) {
+    const int64_t t_ns = static_cast<int64_t>(k) * 8'000'000;
+    ASSERT_EQ(dut.write(0, t_ns, {0.5, 0, 0, 0}), HAPTEL_OK);
+    ASSERT_EQ(dut.write(1, t_ns, {0, 0.5, 0, 0}), HAPTEL_OK);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(20);
+    while (std::chrono::steady_clock::now() < until) {
+    }
+  }
+  host.set_now_ns(int64_t{kFrames} * 8'000'000);
+  dut.stop();
+  std::istringstream rows(read_file(dir.path / "haptics.csv"));
+  std::string line;
+  std::getline(rows, line);  // header
+  double last_t = -1;
+  std::string last_site;
+  int n = 0;
+  for (; std::getline(rows, line); ++n) {
+    const double t = std::stod(line.substr(0, line.find(',')));
+    const std::string site = line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) - line.find(',') - 1);
+    ASSERT_TRUE(t > last_t || (t == last_t && last_site == "forearm" && site == "upper_arm"))
+        << "row " << n << ": " << line << " after t " << last_t << " " << last_site;
+    last_t = t;
+    last_site = site;
+  }
+  EXPECT_EQ(n, 2 * kFrames + 2);  // every frame, and the two zero frames of stop()
 }
 
 TEST(VirtualArmband, WritesNoFileWithoutOutDirOrWhenCsvIsOff) {
