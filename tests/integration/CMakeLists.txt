@@ -21,6 +21,11 @@ target_compile_definitions(test_golden_log PRIVATE HAPTEL_EXE="$<TARGET_FILE:hap
 # The Markdown files' map of the tree: every repository path they name exists (reads the source tree).
 haptel_add_test(test_readme_paths SOURCES test_readme_paths.cpp LIBRARIES haptel_test_support)
 target_compile_definitions(test_readme_paths PRIVATE HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# GCC 12 with the sanitizers reports -Wmaybe-uninitialized inside libstdc++'s <regex> (a false positive in
+# the std::function its automaton copies, fixed in later GCC): a warning there, not an error.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(test_readme_paths PRIVATE -Wno-error=maybe-uninitialized)
+endif()
 
 haptel_add_test(test_fig6_trial SOURCES test_fig6_trial.cpp LIBRARIES haptel_test_support ${OpenCV_LIBS})
 add_dependencies(test_fig6_trial haptel bullet_backend haptic_virtual haptel_input_recorded)
