@@ -22,7 +22,7 @@ target_compile_definitions(test_golden_log PRIVATE HAPTEL_EXE="$<TARGET_FILE:hap
 haptel_add_test(test_readme_paths SOURCES test_readme_paths.cpp LIBRARIES haptel_test_support)
 target_compile_definitions(test_readme_paths PRIVATE HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # GCC 12 with the sanitizers reports -Wmaybe-uninitialized inside libstdc++'s <regex> (a false positive in
-# the std::function its automaton copies, fixed in later GCC): a warning there, not an error.
+# the std::function its automaton copies; nothing of ours): a warning there, not an error.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(test_readme_paths PRIVATE -Wno-error=maybe-uninitialized)
 endif()
