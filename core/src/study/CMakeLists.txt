@@ -11,4 +11,4 @@ target_link_libraries(haptel_study_figures PRIVATE haptel_plot PkgConfig::PLPLOT
 # results of a whole study (statistics and figures).
 haptel_core_library(haptel_study study_spec.cpp trial_table.cpp study_runner.cpp fig10_trials.cpp)
 target_link_libraries(haptel_study PUBLIC haptel_study_stats haptel_study_figures
-  PRIVATE haptel_loop haptel_log nlohmann_json::nlohmann_json yaml-cpp)
+  PRIVATE haptel_loop haptel_log haptel::scene nlohmann_json::nlohmann_json yaml-cpp)

@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 
+#include "haptel/scene/scene.hpp"
 #include "log/log_reader.hpp"
 #include "loop/runtime.hpp"
 #include "study/study_spec.hpp"
@@ -65,29 +67,31 @@ Fig10Trial fig10_trial_from_log(const std::string& log_path, const std::string& 
 }
 
 std::vector<FigObstacle> obstacles_of_scene(const std::string& scene_path) {
+  const scene::Scene sc = scene::load_scene(scene_path);  // the simulation's own reader
   std::vector<FigObstacle> out;
-  const YAML::Node root = YAML::LoadFile(scene_path);
-  const std::string target = root["target"].as<std::string>("");
-  for (const auto& o : root["objects"]) {
+  for (const scene::SceneObject& o : sc.objects) {
+    if (o.name == sc.target) continue;
     FigObstacle f;
-    f.name = o["name"].as<std::string>();
-    if (f.name == target) continue;
-    f.shape = o["shape"].as<std::string>();
-    const auto size = o["size"].as<std::vector<double>>();
-    for (std::size_t i = 0; i < 3 && i < size.size(); ++i) f.size[i] = size[i];
-    const auto xyz = o["pose"]["xyz"].as<std::vector<double>>();
-    for (std::size_t i = 0; i < 3 && i < xyz.size(); ++i) f.xyz[i] = xyz[i];
-    std::vector<double> rpy{0.0, 0.0, 0.0};
-    if (o["pose"]["rpy"]) rpy = o["pose"]["rpy"].as<std::vector<double>>();
-    f.yaw = rpy.at(2);
-    // A cylinder lying on its side (rolled or pitched a quarter turn) is drawn as the box it fills.
-    if (f.shape == "cylinder" && (std::abs(rpy.at(0)) > 0.7 || std::abs(rpy.at(1)) > 0.7)) {
-      const double r = f.size[0], length = f.size[1];
-      f.shape = "box";
-      f.size = std::abs(rpy.at(0)) > 0.7 ? std::array<double, 3>{2 * r, length, 2 * r}
-                                         : std::array<double, 3>{length, 2 * r, 2 * r};
+    f.name = o.name;
+    f.shape = o.shape == scene::Shape::Box ? "box" : o.shape == scene::Shape::Cylinder ? "cylinder" : "sphere";
+    for (int i = 0; i < 3; ++i) {
+      f.size[static_cast<std::size_t>(i)] = o.size[i];
+      f.xyz[static_cast<std::size_t>(i)] = o.T_B_O.translation()[i];
     }
-    f.soft = o["material"].as<std::string>("") == "soft";
+    const Eigen::Matrix3d& R = o.T_B_O.linear();
+    f.yaw = std::atan2(R(1, 0), R(0, 0));
+    // A cylinder lying on its side (its axis, the object's z, away from B's z) is drawn as the box it fills,
+    // along x or y, whichever its axis is nearer.
+    const Eigen::Vector3d axis_B = R.col(2);
+    if (f.shape == "cylinder" && std::abs(axis_B.z()) < std::cos(0.7)) {
+      const double r = f.size[0], length = f.size[1];
+      const bool along_y = std::abs(axis_B.y()) > std::abs(axis_B.x());
+      f.shape = "box";
+      f.size = along_y ? std::array<double, 3>{2 * r, length, 2 * r} : std::array<double, 3>{length, 2 * r, 2 * r};
+      // The box's long side turned to where the axis points (a half turn draws the same outline).
+      f.yaw = std::atan2(axis_B.y(), axis_B.x()) - (along_y ? std::numbers::pi / 2 : 0.0);
+    }
+    f.soft = o.material.name == "soft";
     out.push_back(f);
   }
   return out;
