@@ -1,6 +1,5 @@
 #include "study/fig10_trials.hpp"
 
-#include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
