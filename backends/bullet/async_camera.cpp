@@ -9,7 +9,8 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 }  // namespace
 
-AsyncCamera::AsyncCamera(const CameraSettings& settings, std::size_t max_drawables) {
+AsyncCamera::AsyncCamera(const CameraSettings& settings, std::size_t max_drawables, FrameSink on_frame)
+    : on_frame_(std::move(on_frame)) {
   for (auto& s : slots_) s.scene.reserve(max_drawables);
   worker_ = std::thread([this, settings] { run(settings); });
 }
@@ -21,7 +22,7 @@ AsyncCamera::~AsyncCamera() {
   }
 }
 
-void AsyncCamera::submit(const std::vector<Drawable>& scene, const Eigen::Isometry3d& T_B_C) {
+void AsyncCamera::submit(const std::vector<Drawable>& scene, const Eigen::Isometry3d& T_B_C, int64_t t_ns) {
   const auto t0 = Clock::now();
   std::unique_lock<std::mutex> lock(mutex_);
   cv_.wait(lock, [&] { return head_ - tail_ < kSlots || !error_.empty(); });
@@ -29,6 +30,7 @@ void AsyncCamera::submit(const std::vector<Drawable>& scene, const Eigen::Isomet
   Slot& slot = slots_[head_ % kSlots];
   slot.scene.assign(scene.begin(), scene.end());  // within the reserved capacity: no allocation
   slot.T_B_C = T_B_C;
+  slot.t_ns = t_ns;
   ++head_;
   lock.unlock();
   cv_.notify_all();
@@ -53,6 +55,9 @@ void AsyncCamera::run(CameraSettings settings) {
     lock.unlock();
     // The slot stays ours until tail_ moves on: the producer never writes a slot that is not free.
     camera->render(slot.scene, slot.T_B_C);
+    // No pixels yet when the first render failed (the module skips a frame it cannot draw).
+    if (const uint8_t* rgb = camera->rgb(); on_frame_ && rgb != nullptr)
+      on_frame_(slot.t_ns, settings.width, settings.height, rgb);
     lock.lock();
     ++tail_;
     lock.unlock();

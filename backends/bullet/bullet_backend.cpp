@@ -40,6 +40,8 @@ using Clock = std::chrono::steady_clock;
 // Start pose when neither the scene nor the parameters give one: the shipped scenes' (hand 0.42 m above
 // the table, palm down, fingers along +x of B).
 constexpr std::array<double, 6> kReadyPose{0.0, -1.5708, 1.5708, 0.0, 1.5708, -1.5708};
+// The frame id of the wrist camera's /camera messages (OpenCV convention, wrist_camera.hpp).
+constexpr const char* kCameraFrameId = "camera";
 
 // An existing file: `path` as given (absolute or relative to the working folder), else relative to each
 // of `bases` in turn. Returns "" if none exists.
@@ -99,7 +101,14 @@ class BulletBackend final : public sdk::Backend {
   haptel_status activate() override {
     if (!sim_) return fail(HAPTEL_E_STATE, "activate: configure first");
     if (stopped_) return fail(HAPTEL_E_STATE, "activate: the robot was stopped; a stopped simulation stays stopped");
-    if (camera_settings_ && !camera_) camera_ = std::make_unique<AsyncCamera>(*camera_settings_, camera_max_drawables_);
+    if (camera_settings_ && !camera_) {
+      const sdk::Host host = host_;  // the view's /camera: each rendered frame, no extra ones
+      camera_ = std::make_unique<AsyncCamera>(
+          *camera_settings_, camera_max_drawables_, [host](int64_t t_ns, int width, int height, const uint8_t* rgb) {
+            const auto w = static_cast<uint32_t>(width);
+            host.publish_image(kCameraFrameId, t_ns, w, static_cast<uint32_t>(height), 3 * w, rgb);
+          });
+    }
     active_ = true;
     servo_->hold_at(current_q());
     servo_->command(ArmServo::Mode::Hold, {});
@@ -325,6 +334,9 @@ class BulletBackend final : public sdk::Backend {
       camera_settings_ = cs;
       camera_max_drawables_ = 2 * drawables_.size() + 16;
       frame_every_ = std::max<int64_t>(1, std::llround(1e9 / cfg_.camera_rate_hz));
+      // Announced now, before the run, so the view advertises a /camera channel for the frames to come.
+      host_.publish_image(kCameraFrameId, 0, static_cast<uint32_t>(cs.width), static_cast<uint32_t>(cs.height),
+                          3 * static_cast<uint32_t>(cs.width), nullptr);
     }
     host_.info("world built: " + std::to_string(sim_->spec().bodies.size()) + " robot bodies, " +
                std::to_string(sim_->scene().objects.size()) + " scene objects, " + std::to_string(substeps_) +
@@ -422,7 +434,7 @@ class BulletBackend final : public sdk::Backend {
     next_frame_ns_ += frame_every_;
     drawables_.clear();
     sim_->drawables(drawables_);
-    camera_->submit(drawables_, sim_->T_B_L(camera_body_) * T_L_cam_);
+    camera_->submit(drawables_, sim_->T_B_L(camera_body_) * T_L_cam_, t_ns);
   }
 
   void finish_outputs() noexcept {

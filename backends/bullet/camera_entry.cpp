@@ -54,9 +54,10 @@ int finish(void* camera, char* error, std::size_t error_len) {
 int frames(const void* camera) { return static_cast<const Camera*>(camera)->camera.frames(); }
 double render_seconds(const void* camera) { return static_cast<const Camera*>(camera)->camera.render_seconds(); }
 double encode_seconds(const void* camera) { return static_cast<const Camera*>(camera)->camera.encode_seconds(); }
+const uint8_t* rgb(const void* camera) { return static_cast<const Camera*>(camera)->camera.rgb().data(); }
 
 constexpr CameraModuleApi kApi{sizeof(CameraModuleApi), kCameraModuleVersion, create, destroy, render, finish, frames,
-                               render_seconds,          encode_seconds};
+                               render_seconds,          encode_seconds,       rgb};
 
 }  // namespace
 }  // namespace haptel::bullet

@@ -73,5 +73,6 @@ void LoadedCamera::finish() {
 int LoadedCamera::frames() const { return api_->frames(camera_); }
 double LoadedCamera::render_seconds() const { return api_->render_seconds(camera_); }
 double LoadedCamera::encode_seconds() const { return api_->encode_seconds(camera_); }
+const uint8_t* LoadedCamera::rgb() const { return api_->rgb(camera_); }
 
 }  // namespace haptel::bullet

@@ -21,7 +21,7 @@
 
 namespace haptel::bullet {
 
-// The module's function table (version 1).
+// The module's function table (version 2: rgb).
 struct CameraModuleApi {
   uint32_t struct_size;
   uint32_t version;
@@ -34,9 +34,11 @@ struct CameraModuleApi {
   int (*frames)(const void* camera);
   double (*render_seconds)(const void* camera);
   double (*encode_seconds)(const void* camera);
+  // The last rendered frame, RGB, row 0 at the top, width x height x 3 bytes (WristCamera::rgb).
+  const uint8_t* (*rgb)(const void* camera);
 };
 
-inline constexpr uint32_t kCameraModuleVersion = 1;
+inline constexpr uint32_t kCameraModuleVersion = 2;
 inline constexpr const char* kCameraModuleSymbol = "haptel_bullet_camera_module";
 inline constexpr const char* kCameraModuleFile = "bullet/libbullet_camera.so";  // relative to the plug-in's folder
 
@@ -55,6 +57,7 @@ class LoadedCamera {
   int frames() const;
   double render_seconds() const;
   double encode_seconds() const;
+  const uint8_t* rgb() const;
 
   // Where the module is looked for (the plug-in's folder / kCameraModuleFile).
   static std::string module_path();

@@ -28,3 +28,8 @@ target_compile_definitions(test_view_loop PRIVATE
 haptel_add_test(test_mcap_killed_run SOURCES test_mcap_killed_run.cpp LIBRARIES haptel_view)
 add_dependencies(test_mcap_killed_run haptel bullet_backend haptic_virtual haptel_input_recorded)
 target_compile_definitions(test_mcap_killed_run PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>" HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The /camera channel: JPEG decoded by OpenCV; a real trial with the Bullet wrist camera on (EGL, llvmpipe).
+haptel_add_test(test_camera_channel SOURCES test_camera_channel.cpp LIBRARIES haptel_view nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+add_dependencies(test_camera_channel haptel bullet_backend bullet_camera haptic_virtual haptel_input_recorded)
+target_compile_definitions(test_camera_channel PRIVATE HAPTEL_EXE="$<TARGET_FILE:haptel>" HAPTEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -22,3 +22,8 @@ $check "$dir/a.mcap" "$dir/a/log.csv" "$urdf" "$haptel"
 "$haptel" run "$src/assets/configs/default.yaml" --duration 3 --out "$dir/b" -q \
   --set run.log_every=2 --set run.mcap_rate_hz=25 --set run.mcap=b.mcap
 $check "$dir/b/b.mcap" "$dir/b/log.csv" "$urdf" "$haptel" 3
+
+# The wrist camera on: a /camera channel of foxglove.CompressedImage, valid against Foxglove's own schema.
+"$haptel" run "$src/assets/configs/default.yaml" --duration 3 --out "$dir/c" --mcap "$dir/c.mcap" -q \
+  --set backend.camera=true
+$check "$dir/c.mcap" "$dir/c/log.csv" "$urdf" "$haptel"

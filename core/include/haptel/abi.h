@@ -10,6 +10,9 @@
  * starts with its own struct_size, so each side reads only what both know), new functions at the end of
  * a vtable, and a NULL optional function means "not provided".
  *
+ * ABI 1.2 adds haptel_host.publish_image (a plug-in's camera frames to the view channels). A plug-in
+ * built against 1.2 checks host->struct_size covers it (and that it is not NULL) before calling it.
+ *
  * A plug-in exports exactly one symbol, HAPTEL_ENTRY_SYMBOL, returning a pointer to static, constant
  * data. The entry point must not allocate, start threads or touch hardware: the runtime calls it just to
  * list what is installed (`haptel plugins`).
@@ -80,6 +83,15 @@ typedef struct haptel_host {
    * for the config's own paths): the trial config's folder, then the asset folder. */
   const char* config_dir;
   const char* asset_dir;
+  /* ABI 1.2: hands one camera frame to the view channels (the live view's and the recording's /camera).
+   * rgb8: width x height pixels, 3 bytes each (R, G, B), row 0 at the top, rows `stride` bytes apart;
+   * t_ns: the runtime time the frame shows (now_ns() clock). Thread-safe, may be called from any
+   * plug-in thread, never blocks: the host copies the frame or drops it (it keeps only the latest).
+   * Called with rgb8 NULL it announces the stream: a plug-in that will publish frames calls it so once
+   * from configure(), before activate(), so the host advertises the channel; frames of a stream never
+   * announced are dropped. A no-op when nothing shows or records the view. NULL on hosts before 1.2. */
+  void (*publish_image)(void* ctx, const char* plugin_name, const char* frame_id, int64_t t_ns, uint32_t width,
+                        uint32_t height, uint32_t stride, const uint8_t* rgb8);
 } haptel_host;
 
 /* Parameter schema: each plug-in declares its parameters so the runtime validates a config block

@@ -153,8 +153,17 @@ void create_view(const RunOptions& options, Trial& trial) {
       sinks.size() == options.view_sinks.size() && std::all_of(options.view_sinks.begin(), options.view_sinks.end(),
                                                                [](const ViewSinkFactory& f) { return f.may_drop; });
   const auto policy = trial.realtime || all_may_drop ? view::Publisher::Policy::Drop : view::Publisher::Policy::Wait;
+  // A camera's frames: the host copies each into the slot (its publish_image), the view thread takes them.
+  // The slot is shared so a camera thread that outlives the view still writes somewhere valid.
+  auto images = std::make_shared<view::ImageSlot>();
+  trial.host->set_image_handler([images](const plugin::HostImage& image) {
+    if (image.rgb8 == nullptr)
+      images->announce(image.frame_id);
+    else
+      images->put(image.t_ns, image.width, image.height, image.stride, image.rgb8);
+  });
   trial.view = std::make_unique<view::Publisher>(std::make_unique<view::Encoder>(*trial.model, std::move(world)),
-                                                 std::move(sinks), policy);
+                                                 std::move(sinks), policy, 64, std::move(images));
 }
 
 // Cycles between two messages of a channel at `rate_hz` (0: every cycle).

@@ -16,6 +16,22 @@ HostServices::HostServices(HostSettings settings) : settings_(std::move(settings
   host_.realtime = settings_.realtime ? 1 : 0;
   host_.config_dir = settings_.config_dir.c_str();
   host_.asset_dir = settings_.asset_dir.c_str();
+  host_.publish_image = image_callback;
+}
+
+void HostServices::set_image_handler(ImageHandler handler) {
+  std::lock_guard lock(image_mutex_);
+  image_handler_ = std::move(handler);
+}
+
+void HostServices::image_callback(void* ctx, const char* plugin, const char* frame_id, int64_t t_ns, uint32_t width,
+                                  uint32_t height, uint32_t stride, const uint8_t* rgb8) {
+  auto* self = static_cast<HostServices*>(ctx);
+  std::lock_guard lock(self->image_mutex_);
+  if (!self->image_handler_) return;  // nothing shows or records the view
+  // A frame whose rows would not hold its pixels is a plug-in bug: dropped rather than read past its end.
+  if (rgb8 != nullptr && (width == 0 || height == 0 || stride < 3ull * width)) return;
+  self->image_handler_(HostImage{plugin ? plugin : "?", frame_id ? frame_id : "", t_ns, width, height, stride, rgb8});
 }
 
 int64_t HostServices::now() const {

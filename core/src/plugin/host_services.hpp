@@ -15,6 +15,18 @@
 
 namespace haptel::plugin {
 
+// A camera frame a plug-in hands over (haptel_host.publish_image); rgb8 nullptr announces the stream.
+// Valid during the call only.
+struct HostImage {
+  const char* plugin = "";
+  const char* frame_id = "";
+  int64_t t_ns = 0;
+  uint32_t width = 0, height = 0, stride = 0;
+  const uint8_t* rgb8 = nullptr;
+};
+// Called from any plug-in thread; must copy or drop, never block for long.
+using ImageHandler = std::function<void(const HostImage&)>;
+
 struct HostSettings {
   std::string urdf_path, scene_path;  // absolute, "" when the config has none
   std::string out_dir;                // the run's output folder, "" when it writes none
@@ -45,10 +57,14 @@ class HostServices {
   std::chrono::steady_clock::time_point start_time() const { return t0_; }
   // Messages at HAPTEL_LOG_WARN or above so far.
   int warnings() const { return warnings_.load(); }
+  // Where publish_image() goes (none: dropped). Set before the plug-ins are configured.
+  void set_image_handler(ImageHandler handler);
 
  private:
   static void log_callback(void* ctx, int32_t level, const char* plugin, const char* message);
   static int64_t now_callback(void* ctx);
+  static void image_callback(void* ctx, const char* plugin, const char* frame_id, int64_t t_ns, uint32_t width,
+                             uint32_t height, uint32_t stride, const uint8_t* rgb8);
 
   HostSettings settings_;
   haptel_host host_{};
@@ -56,6 +72,8 @@ class HostServices {
   std::atomic<int64_t> now_ns_{0};
   std::atomic<int> warnings_{0};
   std::mutex mutex_;
+  std::mutex image_mutex_;  // guards image_handler_ (held only to copy the frame)
+  ImageHandler image_handler_;
 };
 
 }  // namespace haptel::plugin

@@ -22,8 +22,8 @@
 //   /tau_k               haptel.JointTorques      the log's tau_k1..6
 //   /armbands            haptel.Armbands          the motor values as sent (fa_m, ua_m) and the channels' state
 //   /safety              haptel.Safety            safety code, clutch, tracking, g_h, g_r
-// A wrist camera's frames stay inside the Bullet backend (no ABI hands them to the loop), so there is no
-// /camera channel.
+//   /camera              foxglove.CompressedImage a backend's camera frames (camera_channel.hpp), JPEG; only
+//                                                 in a trial whose backend announced a camera, at its rate
 #pragma once
 
 #include <Eigen/Geometry>

@@ -1,19 +1,39 @@
 #include "view/publisher.hpp"
 
+#include "view/camera_channel.hpp"
+
 namespace haptel::view {
 
-Publisher::Publisher(std::unique_ptr<Encoder> encoder, std::vector<SinkSlot> sinks, Policy policy, std::size_t capacity)
+Publisher::Publisher(std::unique_ptr<Encoder> encoder, std::vector<SinkSlot> sinks, Policy policy, std::size_t capacity,
+                     std::shared_ptr<ImageSlot> images)
     : encoder_(std::move(encoder)),
       sinks_(std::move(sinks)),
       channels_(trial_channels()),
       counts_(sinks_.size(), std::vector<uint64_t>(channels_.size(), 0)),
+      images_(std::move(images)),
       policy_(policy),
       ring_(std::max<std::size_t>(2, capacity)) {
-  for (SinkSlot& s : sinks_) {
+  for (SinkSlot& s : sinks_)
     if (s.every_cycles == 0) s.every_cycles = 1;
-    s.sink->advertise(channels_);
-  }
   thread_ = std::thread([this] { run(); });
+}
+
+// On the view thread, before the first message: a backend announces its camera in configure(), which
+// comes before the first frame is committed (and so before this runs for it).
+void Publisher::advertise() {
+  advertised_ = true;
+  camera_ = images_ && images_->announced();
+  if (camera_) {
+    channels_.push_back(camera_channel());
+    camera_frame_id_ = images_->frame_id();
+  }
+  counts_.assign(sinks_.size(), std::vector<uint64_t>(channels_.size(), 0));
+  try {
+    for (SinkSlot& s : sinks_) s.sink->advertise(channels_);
+  } catch (const std::exception& e) {
+    error_ = std::string("view: ") + e.what();
+    failed_.store(true);
+  }
 }
 
 Publisher::~Publisher() {
@@ -57,8 +77,13 @@ void Publisher::run() {
   for (;;) {
     const uint32_t wake = wake_.load(std::memory_order_acquire);
     const uint64_t tail = tail_.load(std::memory_order_relaxed);
-    if (tail == head_.load(std::memory_order_acquire)) {
-      if (closing_.load(std::memory_order_acquire)) return;
+    const bool idle = tail == head_.load(std::memory_order_acquire);
+    if (!advertised_ && (!idle || closing_.load(std::memory_order_acquire))) advertise();
+    if (idle) {
+      if (closing_.load(std::memory_order_acquire)) {
+        finish_images();
+        return;
+      }
       wake_.wait(wake, std::memory_order_acquire);
       continue;
     }
@@ -72,7 +97,7 @@ void Publisher::run() {
 void Publisher::publish(const Frame& frame) {
   try {
     const auto log_time_ns = static_cast<uint64_t>(std::max<int64_t>(0, frame.t_ns));
-    for (std::size_t c = 0; c < channels_.size(); ++c) {
+    for (std::size_t c = 0; c < channels_.size() - (camera_ ? 1 : 0); ++c) {
       const std::string json = encoder_->encode(channels_[c].id, frame);
       for (std::size_t s = 0; s < sinks_.size(); ++s) {
         if (frame.cycle % sinks_[s].every_cycles != 0) continue;
@@ -80,7 +105,33 @@ void Publisher::publish(const Frame& frame) {
         ++counts_[s][c];
       }
     }
+    last_log_time_ns_ = log_time_ns;
+    if (camera_) publish_image(log_time_ns);
     frames_.fetch_add(1, std::memory_order_relaxed);
+  } catch (const std::exception& e) {
+    error_ = std::string("view: ") + e.what();
+    failed_.store(true);
+  }
+}
+
+// The newest camera frame, if a new one came, to every sink: its rate is the camera's, whatever cycles a
+// sink takes. Stamped with the frame's log time so the recording's log times stay in order.
+void Publisher::publish_image(uint64_t log_time_ns) {
+  if (!images_->take(image_)) return;
+  const std::string json = camera_message(image_, camera_frame_id_);
+  const std::size_t c = channels_.size() - 1;
+  for (std::size_t s = 0; s < sinks_.size(); ++s) {
+    sinks_[s].sink->publish(channels_[c].id, log_time_ns, json);
+    ++counts_[s][c];
+  }
+}
+
+// The camera's last frame: the backend finishes its camera (rendering what it had queued) before the
+// view closes, so a frame may have come after the last view frame; stamped with that frame's time.
+void Publisher::finish_images() {
+  if (!camera_ || failed_.load()) return;
+  try {
+    publish_image(last_log_time_ns_);
   } catch (const std::exception& e) {
     error_ = std::string("view: ") + e.what();
     failed_.store(true);

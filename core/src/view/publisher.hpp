@@ -5,6 +5,11 @@
 // A realtime loop never waits for the view: when the ring is full the frame is dropped and counted. A
 // fast (simulated, unpaced) run has no deadline to keep, so it waits for a free slot instead and a
 // recording of it is complete (Policy::Wait).
+//
+// A camera's frames come through an ImageSlot (camera_channel.hpp): the channels are advertised on the
+// view thread before its first message, by when a backend with a camera has announced it (in its
+// configure()); with each frame published the view takes the newest camera frame, if a new one came,
+// and hands its /camera message to every sink.
 #pragma once
 
 #include <atomic>
@@ -17,6 +22,7 @@
 
 #include "view/channels.hpp"
 #include "view/frame.hpp"
+#include "view/image_slot.hpp"
 #include "view/sink.hpp"
 
 namespace haptel::view {
@@ -40,8 +46,11 @@ class Publisher {
  public:
   enum class Policy { Drop, Wait };
 
-  // Advertises the channels to every sink and starts the view thread. `capacity`: frames the ring holds.
-  Publisher(std::unique_ptr<Encoder> encoder, std::vector<SinkSlot> sinks, Policy policy, std::size_t capacity = 64);
+  // Starts the view thread, which advertises the channels to every sink before its first message (or at
+  // close()). `capacity`: frames the ring holds. `images`: where a camera's frames arrive (none: no
+  // /camera channel).
+  Publisher(std::unique_ptr<Encoder> encoder, std::vector<SinkSlot> sinks, Policy policy, std::size_t capacity = 64,
+            std::shared_ptr<ImageSlot> images = nullptr);
   ~Publisher();  // close() if not yet
   Publisher(const Publisher&) = delete;
   Publisher& operator=(const Publisher&) = delete;
@@ -68,12 +77,21 @@ class Publisher {
 
  private:
   void run();
+  void advertise();
   void publish(const Frame& frame);
+  void publish_image(uint64_t log_time_ns);
+  void finish_images();
 
   std::unique_ptr<Encoder> encoder_;
   std::vector<SinkSlot> sinks_;
   std::vector<Channel> channels_;
   std::vector<std::vector<uint64_t>> counts_;  // [sink][channel index]
+  std::shared_ptr<ImageSlot> images_;
+  bool advertised_ = false;  // view thread
+  bool camera_ = false;      // /camera advertised (its index: the last in channels_)
+  std::string camera_frame_id_;
+  Image image_;  // the camera frame being encoded (view thread)
+  uint64_t last_log_time_ns_ = 0;
   const Policy policy_;
   std::vector<Frame> ring_;
   std::atomic<uint64_t> head_{0};   // frames committed (producer)

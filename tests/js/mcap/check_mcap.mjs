@@ -122,7 +122,11 @@ const ajv = new Ajv2020({ strict: true, allErrors: true });
 const validators = new Map();
 const official = new Map(); // channel id -> Foxglove's schema of the channel's schema name
 const ajvOfficial = new Ajv2020({ strict: false, allErrors: true });
-check(reader.channelsById.size === 10, `10 channels, got ${reader.channelsById.size}`);
+// /camera (a trial whose backend has a camera) follows the camera's rate, not the log's: its messages are
+// checked against the schemas, not counted against the rows.
+const CAMERA = "/camera";
+const hasCamera = [...reader.channelsById.values()].some((ch) => ch.topic === CAMERA);
+check(reader.channelsById.size === 10 + (hasCamera ? 1 : 0), `10 channels (+ /camera), got ${reader.channelsById.size}`);
 for (const [id, ch] of reader.channelsById) {
   const schema = reader.schemasById.get(ch.schemaId);
   check(schema !== undefined, `${ch.topic}: schema ${ch.schemaId} in the summary`);
@@ -145,7 +149,8 @@ for (const [id, ch] of reader.channelsById) {
     check(false, `${ch.topic}: not a valid JSON Schema: ${e.message}`);
   }
   const n = Number(reader.statistics.channelMessageCounts.get(id));
-  check(n === expectedPerChannel, `${ch.topic}: statistics count ${n}, log rows ${rows.length} -> ${expectedPerChannel}`);
+  if (ch.topic === CAMERA) check(n > 0, `${CAMERA}: ${n} messages`);
+  else check(n === expectedPerChannel, `${ch.topic}: statistics count ${n}, log rows ${rows.length} -> ${expectedPerChannel}`);
 }
 
 const byTopic = new Map();
@@ -160,7 +165,8 @@ for await (const m of reader.readMessages({ validateCrcs: true })) {
 }
 let invalid = 0;
 for (const [topic, list] of byTopic) {
-  check(list.length === expectedPerChannel, `${topic}: ${list.length} messages, expected ${expectedPerChannel}`);
+  if (topic !== CAMERA)
+    check(list.length === expectedPerChannel, `${topic}: ${list.length} messages, expected ${expectedPerChannel}`);
   for (const m of list) {
     const validate = validators.get(m.channelId);
     const message = JSON.parse(text.decode(m.data));

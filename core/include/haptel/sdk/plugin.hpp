@@ -35,7 +35,8 @@
 #include "haptel/input_abi.h"
 
 // 1.2.0: sdk/random.hpp and the scene library (haptel/scene/scene.hpp, target haptel::scene).
-// 1.3.0: ABI 1.2, haptel_robot_state.hand_current_A (a backend with a hand reports its motor current).
+// 1.3.0: ABI 1.2, haptel_robot_state.hand_current_A (a backend with a hand reports its motor current);
+//        haptel_host.publish_image and Host::publish_image (camera frames to the view's /camera).
 #define HAPTEL_SDK_VERSION "1.3.0"
 
 namespace haptel::sdk {
@@ -66,6 +67,13 @@ class Host {
   }
   std::string asset_dir() const {
     return has(offsetof(haptel_host, asset_dir)) && host_->asset_dir ? host_->asset_dir : "";
+  }
+  // A camera frame to the view channels (abi.h, haptel_host.publish_image); rgb8 nullptr announces the
+  // stream. Does nothing on a host before ABI 1.2.
+  void publish_image(const char* frame_id, int64_t t_ns, uint32_t width, uint32_t height, uint32_t stride,
+                     const uint8_t* rgb8) const {
+    if (has(offsetof(haptel_host, publish_image)) && host_->publish_image != nullptr)
+      host_->publish_image(host_->ctx, name_, frame_id, t_ns, width, height, stride, rgb8);
   }
 
   // Resolves a path given in a parameter the way the runtime resolves the config's paths: absolute as
