@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <string>
 #include <vector>
 
@@ -118,7 +119,7 @@ TEST(CameraTrial, TheWristCameraIsRecordedOnCamera) {
   constexpr double kDurationS = 4.0, kRateHz = 10.0;
   ASSERT_EQ(run({HAPTEL_EXE, "run", std::string(HAPTEL_SOURCE_DIR) + "/assets/configs/default.yaml", "--out",
                  (dir / "out").string(), "--mcap", mcap, "--duration", "4", "--set", "backend.camera=true", "--set",
-                 "backend.camera_rate_hz=10", "-q"}),
+                 "backend.camera_rate_hz=10", "--fast", "-q"}),
             0);
   int frames = 0, width = 0, height = 0;
   double min_stddev = 1e9;
@@ -145,11 +146,15 @@ TEST(CameraTrial, TheWristCameraIsRecordedOnCamera) {
   });
   EXPECT_TRUE(info.complete);
   ASSERT_EQ(info.channels.size(), 11u) << "the trial channels and /camera";
-  // At most one frame per 100 ms of simulated time. The view keeps only the newest frame, and a fast run
-  // outpaces the camera while its module loads, so fewer reach the file; the last one always does.
-  EXPECT_GE(frames, 1);
-  EXPECT_LE(frames, static_cast<int>(kDurationS * kRateHz) + 1);
-  std::cout << "/camera: " << frames << " frames of " << kDurationS * kRateHz << " rendered\n";
+  // A fast run outpaces the camera (most frames are rendered after the loop has finished): the recording
+  // still has every frame the camera rendered, which its video counts independently.
+  cv::VideoCapture video((dir / "out" / "camera.avi").string());
+  ASSERT_TRUE(video.isOpened());
+  const auto rendered = static_cast<int>(video.get(cv::CAP_PROP_FRAME_COUNT));
+  std::cout << "/camera: " << frames << " frames; the video has " << rendered << "\n";
+  EXPECT_GE(rendered, static_cast<int>(kDurationS * kRateHz));
+  EXPECT_LE(rendered, static_cast<int>(kDurationS * kRateHz) + 1);
+  EXPECT_EQ(frames, rendered);
   EXPECT_EQ(width, 320);  // the backend's default camera_width x camera_height
   EXPECT_EQ(height, 240);
   EXPECT_GT(min_stddev, 5.0) << "every frame shows the scene, none is uniform";

@@ -1,6 +1,7 @@
 // A recording replayed into a sink (view/mcap_replay.hpp): the channels advertised as recorded, every
-// message published in order with its log time and bytes, a stop request honoured, and the channels the
-// live view cannot serve (not JSON, no JSON Schema) refused naming the file and the channel.
+// message published in log-time order (also when written out of it) with its log time and bytes, a stop request
+// honoured, and the channels the live view cannot serve (not JSON, no JSON Schema) refused naming the file and the
+// channel.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -84,6 +85,27 @@ TEST_F(McapReplay, AStopRequestEndsAWaitForTheNextMessage) {
   pacing.stop = [&] { return sink.got.size() == 2 && ++polls_after_two > 1; };
   EXPECT_EQ(replay_mcap(path_.string(), channels, sink, pacing), 2u);  // /tf and /armbands of t = 0
   EXPECT_EQ(polls_after_two, 2);
+}
+
+// A --fast run's camera frames are written after view frames of later times: the replay puts them back.
+TEST(McapReplayOrder, MessagesWrittenOutOfLogTimeOrderAreReplayedInIt) {
+  const fs::path path = fs::temp_directory_path() / ("haptel_replay_order_" + std::to_string(::getpid()) + ".mcap");
+  McapWriter w(path.string(), McapWriter::Options{256, 1e9, 3});
+  w.advertise(kChannels);
+  for (uint64_t i = 0; i < 20; ++i) w.publish(1, 1000000 * i, "{\"tf\":" + std::to_string(i) + "}");
+  for (uint64_t i = 0; i < 20; i += 5) w.publish(2, 1000000 * i + 500000, "{\"late\":" + std::to_string(i) + "}");
+  w.close();
+  const McapFileInfo info = read_mcap(path.string());
+  EXPECT_EQ(info.first_log_time_ns, 0u);
+  EXPECT_EQ(info.last_log_time_ns, 19000000u) << "the span, not the last message's time";
+  CaptureSink sink;
+  ReplayPacing pacing;
+  pacing.rate = 0;
+  EXPECT_EQ(replay_mcap(path.string(), replay_channels(path.string(), info), sink, pacing), 24u);
+  ASSERT_EQ(sink.got.size(), 24u);
+  for (size_t i = 1; i < sink.got.size(); ++i) EXPECT_LE(sink.got[i - 1].t_ns, sink.got[i].t_ns) << i;
+  EXPECT_EQ(sink.got[1].json, "{\"late\":0}") << "between the view frames of 0 and 1 ms";
+  fs::remove(path);
 }
 
 TEST(McapReplayChannels, ChannelsTheViewCannotServeAreRefusedNamingFileAndChannel) {

@@ -1,14 +1,18 @@
 // The view channels of a real trial (run_trial with the fake backend and the loop's fixture plug-ins, real
 // .so files): every sink gets every channel once per published cycle, stamped with the log's t, at its
 // decimation; the loop thread allocates nothing per cycle with the recorder and a sink on; and with the
-// view thread held up the ring drops frames (counted) instead of making a realtime loop wait.
+// view thread held up the ring drops frames (counted) instead of making a realtime loop wait; a camera's
+// frames reach the sinks, all of them in a fast run, stamped with the time they show.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "alloc_counter.hpp"
 #include "log/log_reader.hpp"
@@ -201,6 +205,77 @@ TEST(ViewPublisher, AFullRingDropsFramesUnderTheDropPolicyAndCountsThem) {
   EXPECT_EQ(p.frames(), kCapacity);
   EXPECT_EQ(g->messages(), kCapacity * view::kLastChannel);
   EXPECT_EQ(p.counts().at(0).per_channel.at("/tf"), kCapacity);
+}
+
+// A camera's frames as a camera thread hands them over (`frames` of 8x6 pixels, one per 100 ms of trial
+// time, each filled with its index).
+void put_frames(view::ImageQueue& queue, int frames) {
+  std::vector<uint8_t> rgb(8 * 6 * 3);
+  for (int k = 0; k < frames; ++k) {
+    std::fill(rgb.begin(), rgb.end(), static_cast<uint8_t>(k));
+    queue.put(int64_t{k} * 100'000'000, 8, 6, 8 * 3, rgb.data());
+  }
+}
+
+TEST(ImageQueue, AFullQueueUnderTheDropPolicyDropsTheOldestAndCountsThem) {
+  view::ImageQueue queue(view::ImageQueue::Policy::Drop, 3);
+  put_frames(queue, 5);
+  EXPECT_TRUE(queue.empty()) << "frames before the camera is announced are not the view's";
+  queue.announce("camera");
+  put_frames(queue, 10);
+  EXPECT_EQ(queue.dropped(), 7u);
+  view::Image image;
+  for (int k = 7; k < 10; ++k) {
+    ASSERT_TRUE(queue.take(image));
+    EXPECT_EQ(image.t_ns, int64_t{k} * 100'000'000);
+    ASSERT_EQ(image.rgb.size(), 8u * 6u * 3u);
+    EXPECT_EQ(image.rgb.front(), k);
+    EXPECT_EQ(image.rgb.back(), k);
+  }
+  EXPECT_FALSE(queue.take(image));
+}
+
+TEST(ImageQueue, APutWaitingOnAFullQueueUnderTheWaitPolicyReturnsAtClose) {
+  view::ImageQueue queue(view::ImageQueue::Policy::Wait, 2);
+  queue.announce("camera");
+  std::atomic<bool> returned{false};
+  std::thread camera([&] {
+    put_frames(queue, 3);  // the third finds the queue full and waits for room
+    returned.store(true);
+  });
+  while (queue.size() < 2) std::this_thread::yield();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(returned.load()) << "the third put() did not wait";
+  queue.close();
+  camera.join();
+  EXPECT_EQ(queue.size(), 2u) << "a put() woken by close() adds nothing";
+  EXPECT_EQ(queue.dropped(), 0u);
+}
+
+TEST(ViewPublisher, EveryCameraFrameOfAFastRunIsPublishedStampedWithTheTimeItShows) {
+  model::ModelSpec spec;
+  spec.urdf_path = HAPTEL_URDF;
+  const model::RobotModel model(spec);
+  auto received = std::make_shared<Received>();
+  std::vector<view::SinkSlot> sinks;
+  sinks.push_back({"test", "", std::make_unique<RecordingSink>(received), 1});
+  auto images = std::make_shared<view::ImageQueue>(view::ImageQueue::Policy::Wait, 4);
+  images->announce("camera");
+  view::Publisher p(std::make_unique<view::Encoder>(model, scene::empty_scene()), std::move(sinks),
+                    view::Publisher::Policy::Wait, 8, images);
+  constexpr int kFrames = 50;  // far more than the queue holds: the camera thread waits for the view
+  std::thread camera([&] { put_frames(*images, kFrames); });
+  camera.join();
+  p.close();
+  ASSERT_FALSE(received->channels.empty());
+  EXPECT_EQ(received->channels.back().topic, "/camera");
+  std::vector<uint64_t> times;
+  for (const auto& [id, t_ns, json] : received->messages)
+    if (id == received->channels.back().id) times.push_back(t_ns);
+  ASSERT_EQ(times.size(), static_cast<std::size_t>(kFrames));
+  for (int k = 0; k < kFrames; ++k) EXPECT_EQ(times[static_cast<std::size_t>(k)], uint64_t(k) * 100'000'000u);
+  EXPECT_EQ(p.dropped_images(), 0u);
+  EXPECT_EQ(p.counts().at(0).per_channel.at("/camera"), static_cast<uint64_t>(kFrames));
 }
 
 }  // namespace

@@ -72,6 +72,7 @@ void write_summary(const std::string& path, const TrialSummary& s) {
     }
     j["view"] = {{"frames", s.view->frames},
                  {"dropped_frames", s.view->dropped_frames},
+                 {"dropped_images", s.view->dropped_images},
                  {"error", s.view->error},
                  {"sinks", sinks}};
   }

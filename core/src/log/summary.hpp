@@ -35,6 +35,7 @@ struct ViewSinkSummary {
 struct ViewSummary {
   unsigned long long frames = 0;          // cycles published
   unsigned long long dropped_frames = 0;  // cycles the full ring dropped (realtime runs only)
+  unsigned long long dropped_images = 0;  // camera frames the full queue dropped (realtime runs only)
   std::string error;                      // what stopped the view ("" none); the trial itself went on
   std::vector<ViewSinkSummary> sinks;
 };

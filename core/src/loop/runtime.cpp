@@ -383,6 +383,7 @@ log::ViewSummary view_summary(const view::Publisher& publisher) {
   log::ViewSummary out;
   out.frames = publisher.frames();
   out.dropped_frames = publisher.dropped_frames();
+  out.dropped_images = publisher.dropped_images();
   out.error = publisher.error();
   for (const view::SinkCounts& c : publisher.counts())
     out.sinks.push_back({c.name, c.path, c.every_cycles, c.dropped, {c.per_channel.begin(), c.per_channel.end()}});

@@ -153,9 +153,11 @@ void create_view(const RunOptions& options, Trial& trial) {
       sinks.size() == options.view_sinks.size() && std::all_of(options.view_sinks.begin(), options.view_sinks.end(),
                                                                [](const ViewSinkFactory& f) { return f.may_drop; });
   const auto policy = trial.realtime || all_may_drop ? view::Publisher::Policy::Drop : view::Publisher::Policy::Wait;
-  // A camera's frames: the host copies each into the slot (its publish_image), the view thread takes them.
-  // The slot is shared so a camera thread that outlives the view still writes somewhere valid.
-  auto images = std::make_shared<view::ImageSlot>();
+  // A camera's frames: the host copies each into the queue (its publish_image), the view thread takes
+  // them; a recording of a fast run keeps them all. The queue is shared so a camera thread that outlives
+  // the view still writes somewhere valid.
+  auto images = std::make_shared<view::ImageQueue>(
+      policy == view::Publisher::Policy::Wait ? view::ImageQueue::Policy::Wait : view::ImageQueue::Policy::Drop);
   trial.host->set_image_handler([images](const plugin::HostImage& image) {
     if (image.rgb8 == nullptr)
       images->announce(image.frame_id);

@@ -1,16 +1,14 @@
-// The /camera channel: a plug-in's camera frames (image_slot.hpp) as foxglove.CompressedImage messages,
+// The /camera channel: a plug-in's camera frames (image_queue.hpp) as foxglove.CompressedImage messages,
 // JPEG-encoded on the view thread. Advertised only in a trial whose backend announced a camera
 // (haptel_host.publish_image with no pixels, from configure()); its messages follow the camera's rate,
-// not the log's, each stamped (MCAP log time) with the view frame it was published with, so log times
-// stay in order, and carrying the time the camera frame shows in its `timestamp`. Only the newest frame is
-// kept: a --fast run that outpaces the camera records fewer frames than it rendered (its video has all).
+// not the log's, each stamped (MCAP log time and `timestamp`) with the time the frame shows.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "view/image_slot.hpp"
+#include "view/image_queue.hpp"
 #include "view/sink.hpp"
 
 namespace haptel::view {

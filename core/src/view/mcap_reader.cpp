@@ -165,8 +165,9 @@ void Reader::record(uint8_t opcode, std::string_view content, uint64_t offset, b
       const auto channel = info_.channels.find(m.channel_id);
       if (channel == info_.channels.end())
         throw McapError(at + ": a message on channel " + std::to_string(m.channel_id) + " before its Channel record");
-      if (info_.messages == 0) info_.first_log_time_ns = m.log_time_ns;
-      info_.last_log_time_ns = m.log_time_ns;
+      // A camera's frames may come after later view frames (a --fast run): the span, not the file order.
+      info_.first_log_time_ns = info_.messages == 0 ? m.log_time_ns : std::min(info_.first_log_time_ns, m.log_time_ns);
+      info_.last_log_time_ns = std::max(info_.last_log_time_ns, m.log_time_ns);
       ++info_.messages;
       ++info_.messages_per_channel[m.channel_id];
       if (on_message_) on_message_(channel->second, m);

@@ -32,8 +32,11 @@ struct ReplayPacing {
   std::function<void(size_t payload_bytes)> before_publish = [](size_t) {};
 };
 
+// A file up to this size is replayed in log-time order (held in memory); a larger one as written.
+inline constexpr std::uintmax_t kSortedReplayBytes = 512ull << 20;
+
 // Reads the file again from its start and publishes every message to the sink (already advertised with
-// the channels), the first at once and each later one when its log time is due. Returns the messages
+// the channels) in log-time order, the first at once and each later one when its log time is due. Returns the messages
 // published. Throws McapError as read_mcap does.
 uint64_t replay_mcap(const std::string& path, const ReplayChannels& channels, Sink& sink, const ReplayPacing& pacing);
 

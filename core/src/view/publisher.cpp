@@ -5,7 +5,7 @@
 namespace haptel::view {
 
 Publisher::Publisher(std::unique_ptr<Encoder> encoder, std::vector<SinkSlot> sinks, Policy policy, std::size_t capacity,
-                     std::shared_ptr<ImageSlot> images)
+                     std::shared_ptr<ImageQueue> images)
     : encoder_(std::move(encoder)),
       sinks_(std::move(sinks)),
       channels_(trial_channels()),
@@ -15,6 +15,7 @@ Publisher::Publisher(std::unique_ptr<Encoder> encoder, std::vector<SinkSlot> sin
       ring_(std::max<std::size_t>(2, capacity)) {
   for (SinkSlot& s : sinks_)
     if (s.every_cycles == 0) s.every_cycles = 1;
+  if (images_) images_->set_on_put([this] { wake(); });
   thread_ = std::thread([this] { run(); });
 }
 
@@ -69,6 +70,10 @@ Frame* Publisher::begin() {
 
 void Publisher::commit() {
   head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+  wake();
+}
+
+void Publisher::wake() {
   wake_.fetch_add(1, std::memory_order_release);
   wake_.notify_one();
 }
@@ -78,10 +83,12 @@ void Publisher::run() {
     const uint32_t wake = wake_.load(std::memory_order_acquire);
     const uint64_t tail = tail_.load(std::memory_order_relaxed);
     const bool idle = tail == head_.load(std::memory_order_acquire);
-    if (!advertised_ && (!idle || closing_.load(std::memory_order_acquire))) advertise();
+    const bool closing = closing_.load(std::memory_order_acquire);
+    if (!advertised_ && (!idle || closing || (images_ && !images_->empty()))) advertise();
+    if (camera_) publish_images();
     if (idle) {
-      if (closing_.load(std::memory_order_acquire)) {
-        finish_images();
+      if (closing) {
+        if (images_) images_->close();
         return;
       }
       wake_.wait(wake, std::memory_order_acquire);
@@ -105,8 +112,6 @@ void Publisher::publish(const Frame& frame) {
         ++counts_[s][c];
       }
     }
-    last_log_time_ns_ = log_time_ns;
-    if (camera_) publish_image(log_time_ns);
     frames_.fetch_add(1, std::memory_order_relaxed);
   } catch (const std::exception& e) {
     error_ = std::string("view: ") + e.what();
@@ -114,36 +119,32 @@ void Publisher::publish(const Frame& frame) {
   }
 }
 
-// The newest camera frame, if a new one came, to every sink: its rate is the camera's, whatever cycles a
-// sink takes. Stamped with the frame's log time so the recording's log times stay in order.
-void Publisher::publish_image(uint64_t log_time_ns) {
-  if (!images_->take(image_)) return;
-  const std::string json = camera_message(image_, camera_frame_id_);
-  const std::size_t c = channels_.size() - 1;
-  for (std::size_t s = 0; s < sinks_.size(); ++s) {
-    sinks_[s].sink->publish(channels_[c].id, log_time_ns, json);
-    ++counts_[s][c];
-  }
-}
-
-// The camera's last frame: the backend finishes its camera (rendering what it had queued) before the
-// view closes, so a frame may have come after the last view frame; stamped with that frame's time.
-void Publisher::finish_images() {
-  if (!camera_ || failed_.load()) return;
+// Every camera frame queued, to every sink: its rate is the camera's, whatever cycles a sink takes.
+// Stamped with the time the frame shows, so a player shows it with the robot's pose of that moment
+// (in a --fast run that is before the view frames already written; MCAP's indexes order them).
+void Publisher::publish_images() {
   try {
-    publish_image(last_log_time_ns_);
+    const std::size_t c = channels_.size() - 1;
+    while (!failed_.load() && images_->take(image_)) {
+      const std::string json = camera_message(image_, camera_frame_id_);
+      const auto log_time_ns = static_cast<uint64_t>(std::max<int64_t>(0, image_.t_ns));
+      for (std::size_t s = 0; s < sinks_.size(); ++s) {
+        sinks_[s].sink->publish(channels_[c].id, log_time_ns, json);
+        ++counts_[s][c];
+      }
+    }
   } catch (const std::exception& e) {
     error_ = std::string("view: ") + e.what();
     failed_.store(true);
   }
+  if (failed_.load()) images_->close();  // a camera thread must not wait on a view that stopped
 }
 
 void Publisher::close() {
   if (closed_) return;
   closed_ = true;
   closing_.store(true, std::memory_order_release);
-  wake_.fetch_add(1, std::memory_order_release);
-  wake_.notify_one();
+  wake();
   if (thread_.joinable()) thread_.join();
   for (SinkSlot& s : sinks_) {
     try {

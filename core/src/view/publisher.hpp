@@ -6,10 +6,10 @@
 // fast (simulated, unpaced) run has no deadline to keep, so it waits for a free slot instead and a
 // recording of it is complete (Policy::Wait).
 //
-// A camera's frames come through an ImageSlot (camera_channel.hpp): the channels are advertised on the
+// A camera's frames come through an ImageQueue (camera_channel.hpp): the channels are advertised on the
 // view thread before its first message, by when a backend with a camera has announced it (in its
-// configure()); with each frame published the view takes the newest camera frame, if a new one came,
-// and hands its /camera message to every sink.
+// configure()); a frame put into the queue wakes the view thread, which hands its /camera message to
+// every sink, so the camera's rate is kept whatever the loop's pace.
 #pragma once
 
 #include <atomic>
@@ -22,7 +22,7 @@
 
 #include "view/channels.hpp"
 #include "view/frame.hpp"
-#include "view/image_slot.hpp"
+#include "view/image_queue.hpp"
 #include "view/sink.hpp"
 
 namespace haptel::view {
@@ -50,7 +50,7 @@ class Publisher {
   // close()). `capacity`: frames the ring holds. `images`: where a camera's frames arrive (none: no
   // /camera channel).
   Publisher(std::unique_ptr<Encoder> encoder, std::vector<SinkSlot> sinks, Policy policy, std::size_t capacity = 64,
-            std::shared_ptr<ImageSlot> images = nullptr);
+            std::shared_ptr<ImageQueue> images = nullptr);
   ~Publisher();  // close() if not yet
   Publisher(const Publisher&) = delete;
   Publisher& operator=(const Publisher&) = delete;
@@ -70,6 +70,7 @@ class Publisher {
 
   uint64_t frames() const { return frames_.load(); }
   uint64_t dropped_frames() const { return dropped_.load(); }
+  uint64_t dropped_images() const { return images_ ? images_->dropped() : 0; }
   // After close(): what each sink received.
   std::vector<SinkCounts> counts() const;
   // Text of the first exception a sink or the encoder threw ("" none); the view stops publishing then.
@@ -77,26 +78,25 @@ class Publisher {
 
  private:
   void run();
+  void wake();
   void advertise();
   void publish(const Frame& frame);
-  void publish_image(uint64_t log_time_ns);
-  void finish_images();
+  void publish_images();
 
   std::unique_ptr<Encoder> encoder_;
   std::vector<SinkSlot> sinks_;
   std::vector<Channel> channels_;
   std::vector<std::vector<uint64_t>> counts_;  // [sink][channel index]
-  std::shared_ptr<ImageSlot> images_;
+  std::shared_ptr<ImageQueue> images_;
   bool advertised_ = false;  // view thread
   bool camera_ = false;      // /camera advertised (its index: the last in channels_)
   std::string camera_frame_id_;
   Image image_;  // the camera frame being encoded (view thread)
-  uint64_t last_log_time_ns_ = 0;
   const Policy policy_;
   std::vector<Frame> ring_;
   std::atomic<uint64_t> head_{0};   // frames committed (producer)
   std::atomic<uint64_t> tail_{0};   // frames popped (consumer)
-  std::atomic<uint32_t> wake_{0};   // bumped on commit and on close, the consumer waits on it
+  std::atomic<uint32_t> wake_{0};   // bumped on commit, image and close; the consumer waits on it
   std::atomic<uint32_t> freed_{0};  // bumped on pop, a waiting producer waits on it
   std::atomic<bool> closing_{false};
   std::atomic<uint64_t> frames_{0}, dropped_{0};
