@@ -119,10 +119,10 @@ class RawWsClient {
     return std::nullopt;
   }
 
-  // The next binary frame, skipping text ones.
-  std::optional<std::string> read_binary(int timeout_ms = 5000) {
+  // The next binary frame, skipping text ones and, unless asked for, the protocol's Time frames.
+  std::optional<std::string> read_binary(int timeout_ms = 5000, bool time_frames = false) {
     while (auto f = read_frame(timeout_ms))
-      if (f->opcode == 0x2) return f->payload;
+      if (f->opcode == 0x2 && (time_frames || f->payload.empty() || f->payload[0] != '\x02')) return f->payload;
     return std::nullopt;
   }
 

@@ -99,7 +99,7 @@ TEST(FoxgloveServer, HandshakeSelectsTheSubprotocolAndSendsServerInfoThenAdverti
   const json info = read_json(c);
   EXPECT_EQ(info["op"], "serverInfo");
   EXPECT_EQ(info["name"], "haptel");
-  EXPECT_TRUE(info["capabilities"].is_array());
+  EXPECT_EQ(info["capabilities"], json::array({"time"}));
   EXPECT_EQ(info["supportedEncodings"], json::array({"json"}));
   EXPECT_TRUE(info["metadata"].is_object());
   EXPECT_TRUE(info["sessionId"].is_string());
@@ -156,6 +156,30 @@ TEST(FoxgloveServer, MessageDataFramesAreByteExactAndOnlyForSubscribedChannels) 
   EXPECT_EQ(frame->substr(13), R"({"forearm":[1,2,3,4]})");
   EXPECT_EQ(le(*frame, 1, 4), 7u);
   EXPECT_EQ(le(*frame, 5, 8), t_ns);
+}
+
+// The "time" capability: a Time frame (opcode 0x02, uint64 LE ns) before the first message of each later
+// log time; an earlier stamp (a camera frame of a --fast run) does not set the clock back.
+TEST(FoxgloveServer, TimeFramesCarryTheTrialsClockForwardOnly) {
+  FoxgloveServer server(ephemeral());
+  server.advertise(two_channels());
+  auto c = connect_client(server);
+  subscribe(server, *c, 7, 2);
+  for (const uint64_t t_ns : std::vector<uint64_t>{5, 5, 3, 0x0102030405060709}) server.publish(2, t_ns, "{}");
+  std::vector<std::string> frames;
+  while (frames.size() < 6) {
+    auto frame = c->read_binary(5000, true);
+    ASSERT_TRUE(frame);
+    frames.push_back(*frame);
+  }
+  EXPECT_EQ(frames[0], std::string("\x02\x05\x00\x00\x00\x00\x00\x00\x00", 9));
+  EXPECT_EQ(frames[1][0], '\x01');
+  EXPECT_EQ(le(frames[1], 5, 8), 5u);
+  EXPECT_EQ(le(frames[2], 5, 8), 5u) << "no Time frame for the same time";
+  EXPECT_EQ(frames[3][0], '\x01') << "no Time frame back to 3 ns";
+  EXPECT_EQ(le(frames[3], 5, 8), 3u);
+  EXPECT_EQ(frames[4], std::string("\x02\x09\x07\x06\x05\x04\x03\x02\x01", 9));
+  EXPECT_EQ(le(frames[5], 5, 8), 0x0102030405060709u);
 }
 
 TEST(FoxgloveServer, UnsubscribeStopsThatSubscriptionOnly) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <websocketpp/config/asio_no_tls.hpp>
@@ -24,6 +25,7 @@ using json = nlohmann::json;
 
 constexpr const char* kSubprotocol = "foxglove.websocket.v1";
 constexpr uint8_t kOpMessageData = 0x01;
+constexpr uint8_t kOpTime = 0x02;
 constexpr int kStatusError = 2;
 // A client message larger than this is refused by the transport (clients only send small JSON requests).
 constexpr size_t kMaxClientMessageBytes = 64 * 1024;
@@ -44,6 +46,14 @@ std::string message_frame(uint32_t subscription_id, uint64_t log_time_ns, std::s
   put_le(frame, subscription_id, 4);
   put_le(frame, log_time_ns, 8);
   frame.append(payload.data(), payload.size());
+  return frame;
+}
+
+// The Time frame (capability "time"): opcode, the server's clock (uint64 LE, ns), here the trial's time.
+std::string time_frame(uint64_t t_ns) {
+  std::string frame;
+  frame.push_back(static_cast<char>(kOpTime));
+  put_le(frame, t_ns, 8);
   return frame;
 }
 
@@ -87,6 +97,9 @@ struct FoxgloveServer::Impl {
   std::map<uint32_t, std::pair<uint64_t, std::string>> latest;  // channel -> log time, payload (latch_latest)
   mutable std::condition_variable changed;  // a subscription, a queue drained, a client gone, closed
   bool closed = false;
+  // The trial's time as last sent (Time frames): a player follows the trial's clock, not the wall's,
+  // in a --fast run or a replay. Only forward: a camera frame stamped earlier does not set it back.
+  std::optional<uint64_t> clock_ns;
   std::atomic<bool> flush_posted{false};
   bool retry_armed = false;  // I/O thread only
   std::atomic<uint64_t> dropped{0};
@@ -148,7 +161,7 @@ struct FoxgloveServer::Impl {
     }
     const json info{{"op", "serverInfo"},
                     {"name", opt.name},
-                    {"capabilities", json::array()},
+                    {"capabilities", json::array({"time"})},
                     {"supportedEncodings", json::array({"json"})},
                     {"metadata", json::object()},
                     {"sessionId", session_id}};
@@ -261,7 +274,7 @@ struct FoxgloveServer::Impl {
   bool has_room(size_t payload_bytes) const {
     for (const auto& entry : clients) {
       const ClientState& c = entry.second;
-      const size_t n = c.channel_of.size();
+      const size_t n = c.channel_of.size() + 1;  // and a Time frame
       if (!c.frames.empty() && (c.frames.size() + n > opt.client_queue_messages ||
                                 c.frame_bytes + n * (payload_bytes + 13) > opt.client_queue_bytes))
         return false;
@@ -284,27 +297,34 @@ struct FoxgloveServer::Impl {
     return errors.empty() ? "" : errors.substr(0, errors.size() - 2);
   }
 
-  // Caller's thread: queue the frame for every subscription to the channel, or drop it for a full client.
+  // One frame for a client, or none (counted as dropped) when its queue is full.
+  bool enqueue(ClientState& client, std::string frame) {
+    if (client.frames.size() >= opt.client_queue_messages ||
+        client.frame_bytes + frame.size() > opt.client_queue_bytes) {
+      ++dropped;
+      return false;
+    }
+    client.frame_bytes += frame.size();
+    client.frames.push_back(std::move(frame));
+    ++queued;
+    return true;
+  }
+
+  // Caller's thread: queue the frame for every subscription to the channel, or drop it for a full client;
+  // before it, a Time frame when the trial's clock moved on.
   void publish(uint32_t channel_id, uint64_t log_time_ns, std::string_view payload) {
     bool any = false;
     {
       std::lock_guard<std::mutex> lock(mutex);
       if (closed) return;
       if (opt.latch_latest) latest[channel_id] = {log_time_ns, std::string(payload)};
-      for (auto& [hdl, client] : clients) {
-        for (const auto& [subscription, channel] : client.channel_of) {
-          if (channel != channel_id) continue;
-          if (client.frames.size() >= opt.client_queue_messages ||
-              client.frame_bytes + payload.size() + 13 > opt.client_queue_bytes) {
-            ++dropped;
-            continue;
-          }
-          client.frames.push_back(message_frame(subscription, log_time_ns, payload));
-          client.frame_bytes += client.frames.back().size();
-          ++queued;
-          any = true;
-        }
+      if (!clock_ns || log_time_ns > *clock_ns) {
+        clock_ns = log_time_ns;
+        for (auto& [hdl, client] : clients) any = enqueue(client, time_frame(log_time_ns)) || any;
       }
+      for (auto& [hdl, client] : clients)
+        for (const auto& [subscription, channel] : client.channel_of)
+          if (channel == channel_id) any = enqueue(client, message_frame(subscription, log_time_ns, payload)) || any;
     }
     if (any && !flush_posted.exchange(true)) asio::post(io, [this] { flush(); });
   }

@@ -3,6 +3,9 @@
 // connect to a trial as to a robot, and serving the built-in page (page/) on plain HTTP GET from the same
 // port.
 //
+// The server declares the protocol's "time" capability: with the first message of each later log time it
+// sends a Time frame, so a player follows the trial's clock (a --fast run, a replay) rather than the wall's.
+//
 // The server runs on its own I/O thread. publish() only copies the message into a bounded queue per
 // subscribed client and returns: a slow or stalled client loses messages (counted by dropped()) and never
 // holds up the caller.

@@ -24,7 +24,9 @@ test("a Foxglove client gets every channel of a running trial and /tf is the FK 
   const received = new Map(); // topic -> [{t_ns, message}]
   const problems = [];
   let serverInfo = null;
+  const clock = []; // the server's Time frames, ns
   client.on("serverInfo", (info) => (serverInfo = info));
+  client.on("time", ({ timestamp }) => clock.push(timestamp));
   client.on("status", (s) => problems.push(`status ${s.level}: ${s.message}`));
   client.on("error", (e) => problems.push(`client error: ${e.message}`));
   client.on("advertise", (list) => {
@@ -45,6 +47,12 @@ test("a Foxglove client gets every channel of a running trial and /tf is the FK 
   assert.deepEqual(problems, []);
   assert.equal(serverInfo?.name, "haptel");
   assert.deepEqual(serverInfo.supportedEncodings, ["json"]);
+  // The "time" capability: the trial's clock, forward only, ahead of or at every message received.
+  assert.ok(serverInfo.capabilities.includes("time"), `capabilities ${serverInfo.capabilities}`);
+  assert.ok(clock.length > 10, `${clock.length} Time frames`);
+  for (let i = 1; i < clock.length; ++i) assert.ok(clock[i] > clock[i - 1], `Time frame ${i} moves forward`);
+  const lastStamp = [...received.values()].flat().reduce((m, r) => (r.t_ns > m ? r.t_ns : m), 0n);
+  assert.equal(clock[clock.length - 1], lastStamp, "the last Time frame is the last message's log time");
 
   const topics = [...channels.values()].map((c) => c.topic);
   for (const t of EXPECTED_TOPICS) assert.ok(topics.includes(t), `${t} is advertised (got ${topics.join(", ")})`);
