@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -112,12 +113,26 @@ bool inside(const model::Primitive& p, const Vector3d& x, double m) {
   return false;
 }
 
+void EvidenceMean::add(double log_w, const Vector3d& f) {
+  if (!std::isfinite(log_w)) return;
+  if (log_w > log_w_max_) {
+    const double scale = std::exp(log_w_max_ - log_w);  // 0 for the first weight
+    f_sum_ *= scale;
+    w_sum_ *= scale;
+    log_w_max_ = log_w;
+  }
+  const double w = std::exp(log_w - log_w_max_);
+  f_sum_ += w * f;
+  w_sum_ += w;
+}
+
 ContactLocator::ContactLocator(const std::vector<model::LinkShape>& shapes, const std::vector<int>& joint_of_link,
                                const ContactLocatorConfig& config)
     : config_(config), by_joint_(static_cast<std::size_t>(kJoints)) {
   if (!(config.spacing_m > 0.0) || !(config.tangential_sigma_N > 0.0) || !(config.force_sigma_N > 0.0) ||
-      !(config.torque_sigma_Nm.array() > 0.0).all())
-    throw std::invalid_argument("contact locator: spacing, force scales and torque noise must be positive");
+      !(config.torque_sigma_Nm.array() > 0.0).all() || !(config.evidence_temperature > 0.0))
+    throw std::invalid_argument(
+        "contact locator: spacing, force scales, torque noise and evidence temperature must be positive");
   for (const auto& shape : shapes) {
     if (shape.link < 0 || static_cast<std::size_t>(shape.link) >= joint_of_link.size()) continue;
     const int joint = joint_of_link[static_cast<std::size_t>(shape.link)];
@@ -171,6 +186,9 @@ LocatedContacts ContactLocator::locate(int joint, const std::vector<Isometry3d>&
     tau_sq += w[i] * w[i] * tau_k[i] * tau_k[i];
   }
   double best_on_link = std::numeric_limits<double>::infinity(), best = best_on_link;
+  const double inv_temperature = 1.0 / config_.evidence_temperature;
+  std::array<EvidenceMean, kJoints> mean_by_joint{};  // per joint group
+  int best_joint = 0;
   for (int link_joint = joint; link_joint <= kJoints; ++link_joint) {
     for (const SurfacePoint& sp : candidates(link_joint)) {
       const Isometry3d& T = T_B_L[static_cast<std::size_t>(sp.link)];
@@ -188,6 +206,10 @@ LocatedContacts ContactLocator::locate(int joint, const std::vector<Isometry3d>&
       if (!(n.dot(f) < 0.0)) continue;  // the environment pushes on the robot, it never pulls
       // |W(Af − τ)|² + β|f_t|² + γ|f|² at the minimum equals |Wτ|² − bᵀf.
       const double cost = tau_sq - b.dot(f);
+      if (config_.evidence_mean) {
+        const double log_evidence = -0.5 * cost - 0.5 * std::log(M.determinant());
+        mean_by_joint[static_cast<std::size_t>(link_joint - 1)].add(inv_temperature * log_evidence, f);
+      }
       const LocatedContact found{true, f, p, n, sp.link};
       if (link_joint == joint && cost < best_on_link) {
         best_on_link = cost;
@@ -196,9 +218,11 @@ LocatedContacts ContactLocator::locate(int joint, const std::vector<Isometry3d>&
       if (cost < best) {
         best = cost;
         out.beyond = found;
+        best_joint = link_joint;
       }
     }
   }
+  if (best_joint > 0) out.f_mean_B = mean_by_joint[static_cast<std::size_t>(best_joint - 1)].mean();
   return out;
 }
 

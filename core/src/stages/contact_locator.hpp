@@ -24,8 +24,24 @@
 // must be at least), and the best over that link and every link beyond it up to the sensor, each of them
 // fitted on all six joints' torques (a candidate predicts none beyond its own link, so a distal candidate
 // must also explain what the distal joints read, and a proximal one leaves it unexplained).
+//
+// On links 1-3 the best point is one of many that explain τ_k about equally, and the force it implies
+// leans wherever that point's normal does. The direction the armband renders can instead average over
+// them: each candidate's force f_p weighted by its evidence, the Gaussian marginal likelihood of τ_k given
+// the point under the same priors, p(τ_k | p) ∝ exp(−cost_p / 2) / sqrt(det M_p) (the prior's determinant
+// is the same for every normal), among the candidates of the best point's joint group (the links that
+// joint moves: what isolation and the distal torques agree on). The evidence is flattened by a
+// temperature T (weights exp(log p / T)): the σ's are rough scales, not calibrated noise, and at T = 1
+// one point takes nearly all the weight. Measured on the contact benchmark (200 episodes), the arm's
+// direction against the true force: seed 1, 86.5 % with the best point, 88.0 % at T = 1, 89.2 % at
+// T = 10, 89.0 % at T = 30, 85.7 % for the plain mean (T → ∞), 86.8-88.3 % averaging over every joint
+// group; but seed 11, 87.0 % with the best point, 85.9 / 86.2 / 86.0 % at T = 1 / 3 / 10. The gain does
+// not carry over, so the best point stays the default (estimation.contact_direction). What limits both:
+// on link 2 two joint torques see the force, and the component along the unseen direction (roughly the
+// link's axis) is what the priors guess, not what τ_k says.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "model/collision_shapes.hpp"
@@ -40,6 +56,22 @@ struct ContactLocatorConfig {
   double force_sigma_N = 30.0;       // σ_f: scale of contact forces (a cobot stops at ~150 N)
   // σ_i: the joint torque noise τ_k carries without contact (the calibrated joint model's residual).
   Vector6 torque_sigma_Nm = (Vector6() << 0.4, 0.4, 0.4, 0.1, 0.1, 0.1).finished();
+  bool evidence_mean = false;          // compute LocatedContacts::f_mean_B (otherwise left zero)
+  double evidence_temperature = 10.0;  // T of the evidence-weighted mean force (see above)
+};
+
+// Σ w_k f_k / Σ w_k for weights given by their logarithm, w_k = exp(log_w_k), without overflow or
+// underflow however large or small log_w is (the sums are kept relative to the largest log_w so far).
+class EvidenceMean {
+ public:
+  void add(double log_w, const Vector3d& f);
+  bool empty() const { return !(w_sum_ > 0.0); }
+  Vector3d mean() const { return empty() ? Vector3d::Zero() : Vector3d(f_sum_ / w_sum_); }
+
+ private:
+  Vector3d f_sum_ = Vector3d::Zero();
+  double w_sum_ = 0.0;
+  double log_w_max_ = -std::numeric_limits<double>::infinity();
 };
 
 // A candidate contact: a point on a link's collision surface, with the outward normal, in the link frame.
@@ -67,6 +99,9 @@ struct LocatedContact {
 struct LocatedContacts {
   LocatedContact on_isolated_link;  // the best candidate on the links of the isolated joint
   LocatedContact beyond;            // the best on those links and every arm link beyond them
+  // N, in B: the evidence-weighted mean force over the pushing candidates of `beyond`'s joint group (the
+  // links its joint moves); zero when nothing was found or the config's evidence_mean is off.
+  Vector3d f_mean_B = Vector3d::Zero();
 };
 
 class ContactLocator {

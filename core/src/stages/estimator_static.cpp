@@ -86,6 +86,10 @@ void StaticEstimator::estimate_hand(const EstimatorInput& in, ContactEstimate& o
 }
 
 void StaticEstimator::finish_arm(const EstimatorInput& in, ContactEstimate& out) const {
+  // finish_arm runs again on the observer's τ_k: nothing located from an earlier τ_k may remain.
+  out.n_k_E.setZero();
+  out.p_k_B.setZero();
+  out.contact_link = -1;
   out.isolation = most_distal_joint(out.tau_k, config_.isolation_threshold);
   if (config_.arm_wrench_map == ArmWrenchMap::Consistent || config_.arm_wrench_map == ArmWrenchMap::PaperLiteral) {
     out.w_k_E = arm_wrench(in.J_B_E, in.T_B_E.linear(), out.tau_k, config_.arm_wrench_map, config_.pinv_damping);
@@ -109,10 +113,16 @@ void StaticEstimator::finish_arm(const EstimatorInput& in, ContactEstimate& out)
       // the direction agrees with the true normal 3-4 points more often than the isolated link's, with
       // recall, latency and false alarms unchanged; the beyond candidate's magnitude too cut the arm
       // force error by a quarter but lost 0.6 points of recall and doubled the median latency.
-      const Vector3d f_B = c.on_isolated_link.f_B.norm() * c.beyond.f_B.normalized();
+      // Or the evidence-weighted mean over the candidates of the beyond candidate's joint group
+      // (estimation.contact_direction evidence_mean; measured in contact_locator.hpp).
+      const bool mean = config_.contact_direction == ContactDirection::EvidenceMean && c.f_mean_B.norm() > 0.0;
+      const Vector3d dir_B = mean ? c.f_mean_B.normalized() : c.beyond.f_B.normalized();
+      const Vector3d f_B = c.on_isolated_link.f_B.norm() * dir_B;
       out.w_k_E << in.T_B_E.linear().transpose() * f_B, Vector3d::Zero();
       // The direction's candidate's normal too, for a display that shows the surface, not the force.
       if (c.beyond.n_B.norm() > 0) out.n_k_E = -(in.T_B_E.linear().transpose() * c.beyond.n_B.normalized());
+      out.p_k_B = c.beyond.p_B;
+      out.contact_link = c.beyond.link;
       return;
     }
   }

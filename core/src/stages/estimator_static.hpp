@@ -51,6 +51,9 @@
 namespace haptel::stages {
 
 enum class ArmWrenchMap { Consistent, PaperLiteral, ContactLink, ContactPoint };
+// contact_point's direction: the best candidate's force (the default), or the evidence-weighted mean
+// force over the candidates of its joint group (contact_locator.hpp).
+enum class ContactDirection { BestPoint, EvidenceMean };
 
 struct StaticEstimatorConfig {
   Vector6 k_tau = (Vector6() << 13.2, 13.2, 13.2, 9.3, 9.3, 9.3).finished();     // N·m/A (Eq. 3)
@@ -63,6 +66,7 @@ struct StaticEstimatorConfig {
   Vector3d r_H_S = Vector3d(0.0, 0.0, 0.06);   // m, sensor origin -> hand CoG, in S (Eq. 8)
   Vector3d g_B = Vector3d(0.0, 0.0, -9.81);    // m/s², gravity in B
   ArmWrenchMap arm_wrench_map = ArmWrenchMap::Consistent;
+  ContactDirection contact_direction = ContactDirection::BestPoint;
   double pinv_damping = 1e-4;          // μ of the damped pseudo-inverse (Eq. 13, consistent)
   double link_force_damping = 2.5e-3;  // m², μ of contact_link: levers under ~5 cm are not trusted
   // Eq. 8 beyond gravity (ours; the paper compensates the weight only): the load the hand's own inertia
@@ -101,6 +105,9 @@ struct ContactEstimate {
   // The located arm contact's surface normal pointing into the arm (unit, E), the direction a
   // frictionless push there would have; zero when no point was located (any map but contact_point).
   Vector3d n_k_E = Vector3d::Zero();
+  // The located arm contact point (B) and its link (RobotModel::link_names() index); -1 none.
+  Vector3d p_k_B = Vector3d::Zero();
+  int contact_link = -1;
 };
 
 // Eq. 3: τ_i = K_τi I_i.

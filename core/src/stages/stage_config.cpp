@@ -94,6 +94,16 @@ PipelineConfig read_pipeline_config(const config::Values& v) {
     throw ConfigError(
         "estimation.arm_wrench_map: expected consistent, paper_literal, contact_link or contact_point, got '" + map +
         "'");
+  const std::string& contact_direction = v.string("estimation.contact_direction");
+  if (contact_direction == "best_point")
+    c.estimation.contact_direction = ContactDirection::BestPoint;
+  else if (contact_direction == "evidence_mean")
+    c.estimation.contact_direction = ContactDirection::EvidenceMean;
+  else
+    throw ConfigError("estimation.contact_direction: expected best_point or evidence_mean, got '" + contact_direction +
+                      "'");
+  c.locator.evidence_mean = c.estimation.contact_direction == ContactDirection::EvidenceMean;
+  c.locator.evidence_temperature = positive(v, "estimation.contact_evidence_temperature");
   c.locator.spacing_m = positive(v, "estimation.contact_point_spacing");
   c.locator.tangential_sigma_N = positive(v, "estimation.contact_tangential_sigma");
   c.locator.force_sigma_N = positive(v, "estimation.contact_force_sigma");

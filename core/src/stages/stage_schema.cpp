@@ -65,6 +65,15 @@ constexpr config::SchemaEntry kStageSchema[] = {
      "isolated link's collision surface that best explains tau_k, in the direction of the best point over that link "
      "and the links beyond it)",
      "consistent|paper_literal|contact_link|contact_point"},
+    {"estimation.contact_direction", HAPTEL_PARAM_STRING, "", "best_point",
+     "contact_point: the direction rendered: best_point (the force of the best point over the isolated link and the "
+     "links beyond it) | evidence_mean (ours: the mean force over the candidates of that point's joint group, each "
+     "weighted by how well it explains tau_k)",
+     "best_point|evidence_mean"},
+    {"estimation.contact_evidence_temperature", HAPTEL_PARAM_NUMBER, "", "10",
+     "contact_point, evidence_mean: temperature T flattening the candidates' evidence, weights p(tau_k | point)^(1/T) "
+     "(ours)",
+     "(0, 1e6]"},
     {"estimation.contact_point_spacing", HAPTEL_PARAM_NUMBER, "m", "0.02",
      "contact_point: distance between candidate points on the URDF collision surfaces (ours)", "(0, 1]"},
     {"estimation.contact_tangential_sigma", HAPTEL_PARAM_NUMBER, "N", "10",

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "model/robot_model.hpp"
@@ -245,8 +246,15 @@ TEST(ContactLocator, FindsAPushBeyondTheIsolatedLinkFromTheDistalJointsTorques) 
   // The estimator, isolating joint 2 only (the wrist's thresholds out of reach).
   haptel::stages::StaticEstimatorConfig config;
   config.arm_wrench_map = haptel::stages::ArmWrenchMap::ContactPoint;
+  config.contact_direction = haptel::stages::ContactDirection::BestPoint;
   config.isolation_threshold = v6(0.5, 0.5, 1e9, 1e9, 1e9, 1e9);
   haptel::stages::StaticEstimator estimator(config);
+  haptel::stages::StaticEstimatorConfig mean_config = config;
+  mean_config.contact_direction = haptel::stages::ContactDirection::EvidenceMean;
+  haptel::stages::StaticEstimator mean_estimator(mean_config);
+  ContactLocatorConfig mean_locator_config = u.config;
+  mean_locator_config.evidence_mean = true;
+  const ContactLocator mean_locator = haptel::stages::make_contact_locator(u.model, mean_locator_config);
   int rendered = 0;
   for (int joint = 5; joint <= 6; ++joint) {
     SCOPED_TRACE("joint " + std::to_string(joint));
@@ -277,6 +285,17 @@ TEST(ContactLocator, FindsAPushBeyondTheIsolatedLinkFromTheDistalJointsTorques) 
         EXPECT_NEAR(f_E.norm(), r.on_isolated_link.f_B.norm(), 1e-9);
         EXPECT_GT(f_E.normalized().dot(in.T_B_E.linear().transpose() * r.beyond.f_B.normalized()), 1.0 - 1e-12);
         EXPECT_EQ(out.w_k_E.tail<3>().norm(), 0.0);
+        // With the evidence-weighted mean (the default): the same magnitude along the mean force.
+        haptel::stages::EstimatorInput mean_in = in;
+        mean_in.locator = &mean_locator;
+        haptel::stages::ContactEstimate mean_out;
+        mean_out.tau_k = tau;
+        mean_estimator.finish_arm(mean_in, mean_out);
+        const Vector3d f_mean_B = mean_locator.locate(2, T_B_L, J, p_E, tau).f_mean_B;
+        ASSERT_GT(f_mean_B.norm(), 0.0);
+        const Vector3d f_mean_E = mean_out.w_k_E.head<3>();
+        EXPECT_NEAR(f_mean_E.norm(), r.on_isolated_link.f_B.norm(), 1e-9);
+        EXPECT_GT(f_mean_E.normalized().dot(in.T_B_E.linear().transpose() * f_mean_B.normalized()), 1.0 - 1e-12);
         // The surface normal a display may show instead: the beyond candidate's, pointing into the arm
         // (against its outward normal), in E; where the push was found exactly, the push's own direction.
         const Vector3d n_E = out.n_k_E;
@@ -304,6 +323,73 @@ TEST(ContactLocator, FindsAPushBeyondTheIsolatedLinkFromTheDistalJointsTorques) 
     EXPECT_GE(located, tried * 3 / 4) << "the true point was found in " << located << " of " << tried;
   }
   EXPECT_GE(rendered, 20);
+}
+
+// Hand-worked: weights 1 and 3 (log 0 and log 3) give (f1 + 3 f2) / 4, whatever constant every log-weight
+// is shifted by (exp(±1000) alone would overflow / underflow), and in any order.
+TEST(EvidenceMean, WeighsByTheExponentOfTheLogWeightWithoutOverflow) {
+  const Vector3d f1(4, 0, -8), f2(0, 8, 4), expected(1, 6, 1);
+  for (double shift : {0.0, 1000.0, -1000.0}) {
+    haptel::stages::EvidenceMean a, b;
+    a.add(shift, f1);
+    a.add(shift + std::log(3.0), f2);
+    b.add(shift + std::log(3.0), f2);
+    b.add(shift, f1);
+    EXPECT_LT((a.mean() - expected).norm(), 1e-12) << "shift " << shift;
+    EXPECT_LT((b.mean() - expected).norm(), 1e-12) << "shift " << shift;
+  }
+  haptel::stages::EvidenceMean c;
+  EXPECT_TRUE(c.empty());
+  EXPECT_EQ(c.mean(), Vector3d::Zero());
+  c.add(-std::numeric_limits<double>::infinity(), f1);  // weight 0: nothing
+  c.add(std::numeric_limits<double>::quiet_NaN(), f1);
+  EXPECT_TRUE(c.empty());
+  c.add(-5.0, f2);  // a single weight, however small: its force
+  EXPECT_LT((c.mean() - f2).norm(), 1e-12);
+}
+
+// The locator's mean force. On the wrist (links of joints 5 and 6, whose torques pin the contact down)
+// it points along the push at the default temperature and near zero (where the candidate of largest
+// evidence takes all the weight); on the upper arm (joint 2: two torques for a point and a force), where
+// many points explain τ_k, it still leans the push's way in most configurations (a sign or frame error
+// would turn it against the push).
+TEST(ContactLocator, TheEvidenceMeanFollowsAWellDeterminedPushAndExplainsAnUnderdeterminedOne) {
+  Ur5 u;
+  ContactLocatorConfig warm = u.config, cold = u.config;
+  warm.evidence_mean = cold.evidence_mean = true;
+  cold.evidence_temperature = 1e-6;
+  const ContactLocator locator = haptel::stages::make_contact_locator(u.model, warm);
+  const ContactLocator cold_locator = haptel::stages::make_contact_locator(u.model, cold);
+  std::mt19937 rng(5);
+  std::vector<Isometry3d> T_B_L;
+  int wrist = 0, wrist_aligned = 0, cold_aligned = 0, upper = 0, upper_same_side = 0;
+  const double ten_degrees = std::cos(10.0 * kPi / 180.0);
+  for (int joint : {2, 5, 6}) {
+    SCOPED_TRACE("joint " + std::to_string(joint));
+    for (int trial = 0; trial < 30; ++trial) {
+      const Push push = u.random_push(joint, rng, T_B_L);
+      const auto& [q, c, p_B, f_B, tau, J, p_E] = push;
+      if (tau.cwiseAbs().maxCoeff() < 1.0) continue;
+      const auto r = locator.locate(joint, T_B_L, J, p_E, tau);
+      ASSERT_TRUE(r.beyond.found);
+      ASSERT_GT(r.f_mean_B.norm(), 0.0);
+      EXPECT_EQ(u.locator.locate(joint, T_B_L, J, p_E, tau).f_mean_B, Vector3d::Zero());  // off unless asked
+      if (joint >= 5) {
+        ++wrist;
+        if (r.f_mean_B.normalized().dot(f_B.normalized()) > ten_degrees) ++wrist_aligned;
+        const auto r_cold = cold_locator.locate(joint, T_B_L, J, p_E, tau);
+        if (r_cold.f_mean_B.normalized().dot(f_B.normalized()) > ten_degrees) ++cold_aligned;
+      } else {
+        ++upper;
+        if (r.f_mean_B.dot(f_B) > 0.0) ++upper_same_side;
+      }
+    }
+  }
+  EXPECT_GE(wrist, 40);
+  EXPECT_GE(wrist_aligned, wrist * 9 / 10) << wrist_aligned << " of " << wrist;
+  EXPECT_GE(cold_aligned, wrist * 3 / 4) << cold_aligned << " of " << wrist;
+  EXPECT_GE(upper, 15);
+  EXPECT_GE(upper_same_side, upper * 3 / 4) << upper_same_side << " of " << upper;
 }
 
 TEST(ContactLocator, TheContactPointMapRefusesToRunWithoutALocator) {

@@ -72,6 +72,8 @@ TEST(StageConfig, BadValuesNameTheKeyAndWhatWasExpected) {
       {"estimation.k_tau", "13.2,13.2", "estimation.k_tau: expected 6 numbers, got 2"},
       {"estimation.estimator", "kalman", "expected static or momentum_observer"},
       {"estimation.arm_wrench_map", "pinv", "expected consistent, paper_literal, contact_link or contact_point"},
+      {"estimation.contact_direction", "mean", "estimation.contact_direction: expected best_point or evidence_mean"},
+      {"estimation.contact_evidence_temperature", "0", "expected a positive number"},
       {"haptic_map.hold", "max", "expected peak_hold or latest"},
       {"haptic_map.direction", "normal", "haptic_map.direction: expected force or surface_normal"},
       {"haptic_map.forearm_motors", "+x,+y", "haptic_map.forearm_motors: expected four signed axes"},
