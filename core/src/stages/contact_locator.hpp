@@ -35,8 +35,9 @@
 // one point takes nearly all the weight. Measured on the contact benchmark (200 episodes), the arm's
 // direction against the true force: seed 1, 86.5 % with the best point, 88.0 % at T = 1, 89.2 % at
 // T = 10, 89.0 % at T = 30, 85.7 % for the plain mean (T → ∞), 86.8-88.3 % averaging over every joint
-// group; but seed 11, 87.0 % with the best point, 85.9 / 86.2 / 86.0 % at T = 1 / 3 / 10. The gain does
-// not carry over, so the best point stays the default (estimation.contact_direction). What limits both:
+// group; but seed 11, 87.0 % with the best point, 85.9 / 86.2 / 86.0 % at T = 1 / 3 / 10, and 1,000
+// episodes of seed 1, 88.51 % against 88.50 % at T = 10. The gain does not carry over, so the best
+// point stays the default (estimation.contact_direction). What limits both:
 // on link 2 two joint torques see the force, and the component along the unseen direction (roughly the
 // link's axis) is what the priors guess, not what τ_k says.
 #pragma once

@@ -246,7 +246,12 @@ ContactEstimate Pipeline::Impl::estimate(EstimatorInput& in, double dt, Vector6&
   }
   if (bias_taken < cfg.bias_samples) add_bias_sample(in.w_S, in.T_B_S.linear());
   ContactEstimate est;
-  estimator.estimate(in, est);
+  // With the observer, every arm output comes from its τ_k: Eq. 10's τ_k, its isolation and the contact
+  // locator's search on it would only be overwritten (the locator is most of the cycle's time).
+  if (observer)
+    estimator.estimate_hand(in, est);
+  else
+    estimator.estimate(in, est);
   residual = Vector6::Constant(kNaN);
   if (observer) {
     const Vector6 w_load_B = rotate_wrench(in.T_B_S.linear(), in.w_S - estimator.bias());
