@@ -37,7 +37,8 @@ namespace haptel::bench {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& estimator_names() {
-  static const std::vector<std::string> names = {"static_paper_literal", "static", "momentum_observer"};
+  static const std::vector<std::string> names = {"static_paper_literal", "static", "momentum_observer",
+                                                 "momentum_observer2"};
   return names;
 }
 
@@ -80,6 +81,13 @@ config::Values estimator_values(const std::string& name) {
     // K / (1 + K dt): one-sample spikes on joints 1-2, 0.24 false alarms/min in smooth motion).
     v.set("estimation.estimator", "momentum_observer");
     v.set("estimation.observer_gain", "100");
+    v.set("estimation.arm_wrench_map", "contact_point");
+    v.set("estimation.isolation_threshold", "1.5,1.5,1.5,0.4,0.4,0.4");
+    v.set("estimation.hand_inertia", "true");
+  } else if (name == "momentum_observer2") {
+    // The same, with the second-order observer (momentum_observer2.hpp) in place of the first-order one:
+    // the rest of the arm chain as above, so the two differ in the observer alone.
+    v.set("estimation.estimator", "momentum_observer2");
     v.set("estimation.arm_wrench_map", "contact_point");
     v.set("estimation.isolation_threshold", "1.5,1.5,1.5,0.4,0.4,0.4");
     v.set("estimation.hand_inertia", "true");

@@ -18,6 +18,7 @@
 #include "stages/haptic_map.hpp"
 #include "stages/ik_dls.hpp"
 #include "stages/limits.hpp"
+#include "stages/observer2_estimator.hpp"
 #include "stages/observer_estimator.hpp"
 #include "stages/pose_map.hpp"
 
@@ -91,8 +92,9 @@ struct Pipeline::Impl {
   const model::RobotModel& model;
   PipelineConfig cfg;
   StaticEstimator estimator;
-  std::optional<ObserverEstimator> observer;  // the momentum observer's arm estimate
-  std::optional<ContactLocator> locator;      // the contact_point map's
+  std::optional<ObserverEstimator> observer;    // the momentum observer's arm estimate
+  std::optional<Observer2Estimator> observer2;  // or the second-order observer's
+  std::optional<ContactLocator> locator;        // the contact_point map's
   HandInertia hand_inertia;
   std::array<std::size_t, kJoints> link_of_joint{};
   std::array<Vector3d, kJoints> cog_of_joint{};
@@ -126,6 +128,7 @@ Pipeline::Impl::Impl(const PipelineConfig& config, const model::RobotModel& m)
   estimator = StaticEstimator(cfg.estimation);
   hand_inertia = HandInertia(cfg.estimation.hand_mass, cfg.estimation.r_H_S);
   if (cfg.estimator == EstimatorKind::MomentumObserver) observer.emplace(model, cfg.observer, cfg.estimation);
+  if (cfg.estimator == EstimatorKind::MomentumObserver2) observer2.emplace(model, cfg.observer2, cfg.estimation);
   // The contact_link map's point per joint: the centre of mass of the link that joint moves.
   const auto& links = model.links();
   for (int i = 0; i < kJoints; ++i)
@@ -190,6 +193,7 @@ void Pipeline::Impl::start(const haptel_robot_state& s) {
   // The bias is taken from this state's cycle on (estimate()), before anything is estimated from it.
   bias_taken = q.allFinite() && w_S.allFinite() && cfg.bias_on_start ? 0 : cfg.bias_samples;
   if (observer) observer->reset(q, qd);
+  if (observer2) observer2->reset(q, qd);
   clutch = Clutch{};
   g_r = std::isfinite(s.g_r_measured) ? std::clamp(s.g_r_measured, 0.0, 1.0) : 0.0;
   bias_requested = false;
@@ -232,7 +236,8 @@ CycleResult Pipeline::Impl::unreadable_state(const haptel_robot_state& s) {
 }
 
 // The contact estimates of one state: the static estimator's, with the observer's arm torques and the
-// hand inertia's compensation when configured. `residual` gets the observer's r (NaN without it).
+// hand inertia's compensation when configured. `residual` gets the observer's r (NaN without it; the
+// second-order observer's is its τ̂_k before the sampling band, the arm's share only).
 ContactEstimate Pipeline::Impl::estimate(EstimatorInput& in, double dt, Vector6& residual) {
   double hand_inertia_band_N = 0.0;
   if (cfg.estimation.hand_inertia) {
@@ -251,6 +256,10 @@ ContactEstimate Pipeline::Impl::estimate(EstimatorInput& in, double dt, Vector6&
   if (observer) {
     const Vector6 w_load_B = rotate_wrench(in.T_B_S.linear(), in.w_S - estimator.bias());
     residual = observer->update(in, w_load_B, dt, est);
+    estimator.finish_arm(in, est);
+  } else if (observer2) {
+    const Vector6 w_load_B = rotate_wrench(in.T_B_S.linear(), in.w_S - estimator.bias());
+    residual = observer2->update(in, w_load_B, dt, est);
     estimator.finish_arm(in, est);
   }
   discount_hand_force(hand_inertia_band_N, est);

@@ -8,11 +8,12 @@
 #include "stages/ik_dls.hpp"
 #include "stages/limits.hpp"
 #include "stages/momentum_observer.hpp"
+#include "stages/momentum_observer2.hpp"
 #include "stages/safety_monitor.hpp"
 
 namespace haptel::stages {
 
-enum class EstimatorKind { Static, MomentumObserver };
+enum class EstimatorKind { Static, MomentumObserver, MomentumObserver2 };
 enum class HapticHold { PeakHold, Latest };
 
 struct PipelineConfig {
@@ -24,6 +25,7 @@ struct PipelineConfig {
   EstimatorKind estimator = EstimatorKind::Static;
   StaticEstimatorConfig estimation;
   MomentumObserverConfig observer;
+  MomentumObserver2Config observer2;
   ContactLocatorConfig locator;  // the contact_point map
   bool bias_on_start = true;
   int bias_samples = 1;  // the bias: the mean of this many readings

@@ -74,8 +74,11 @@ PipelineConfig read_pipeline_config(const config::Values& v) {
     c.estimator = EstimatorKind::Static;
   else if (estimator == "momentum_observer")
     c.estimator = EstimatorKind::MomentumObserver;
+  else if (estimator == "momentum_observer2")
+    c.estimator = EstimatorKind::MomentumObserver2;
   else
-    throw ConfigError("estimation.estimator: expected static or momentum_observer, got '" + estimator + "'");
+    throw ConfigError("estimation.estimator: expected static, momentum_observer or momentum_observer2, got '" +
+                      estimator + "'");
   c.estimation.k_tau = positive_list<6>(v, "estimation.k_tau");
   c.estimation.friction_L = positive_list<6>(v, "estimation.friction_L", true);
   c.estimation.friction_slope = positive(v, "estimation.friction_slope");
@@ -102,6 +105,9 @@ PipelineConfig read_pipeline_config(const config::Values& v) {
   c.estimation.isolation_threshold = positive_list<6>(v, "estimation.isolation_threshold");
   c.observer.gain = positive(v, "estimation.observer_gain");
   c.observer.pulse_accel = positive(v, "estimation.observer_pulse_accel", true);
+  c.observer2.bandwidth = positive_list<6>(v, "estimation.observer2_bandwidth");
+  c.observer2.damping = positive(v, "estimation.observer2_damping");
+  c.observer2.pulse_accel = positive(v, "estimation.observer2_pulse_accel", true);
   c.bias_on_start = v.boolean("estimation.bias_on_start");
   c.bias_samples = static_cast<int>(v.integer("estimation.bias_samples"));
   // robot (the hand enters Eq. 7-8; r_H is set from hand_cog by the pipeline, which knows T_S_E)

@@ -47,8 +47,9 @@ constexpr config::SchemaEntry kStageSchema[] = {
 
     // ---- estimation: paper Sec. III-B (Eq. 3, 7-13) and the momentum observer ----
     {"estimation.estimator", HAPTEL_PARAM_STRING, "", "static",
-     "static (paper Eq. 10, neglects M qdd + C qd) | momentum_observer (De Luca/Haddadin residual)",
-     "static|momentum_observer"},
+     "static (paper Eq. 10, neglects M qdd + C qd) | momentum_observer (De Luca/Haddadin residual) | "
+     "momentum_observer2 (ours: second-order momentum observer with the wrist sensor's load in its model)",
+     "static|momentum_observer|momentum_observer2"},
     {"estimation.k_tau", HAPTEL_PARAM_NUMBER_LIST, "N·m/A", "13.2,13.2,13.2,9.3,9.3,9.3",
      "torque per motor current K_tau (Eq. 3; paper's linear fit)", "(0, 1000]"},
     {"estimation.friction_L", HAPTEL_PARAM_NUMBER_LIST, "N·m", "7.8,11.0,8.0,2.0,2.0,2.0",
@@ -87,6 +88,15 @@ constexpr config::SchemaEntry kStageSchema[] = {
      "by a torque pulse no current sample shows; that period's unexplained momentum is taken as sampling error, not "
      "contact (ours; 0: off)",
      "[0, 1e4]"},
+    {"estimation.observer2_bandwidth", HAPTEL_PARAM_NUMBER_LIST, "rad/s", "150,150,150,150,150,150",
+     "momentum_observer2: natural frequency omega per joint of its second-order response L2 / (s^2 + L1 s + L2), L2 = "
+     "omega^2 (ours)",
+     "(0, 1e5]"},
+    {"estimation.observer2_damping", HAPTEL_PARAM_NUMBER, "", "1",
+     "momentum_observer2: damping ratio zeta, L1 = 2 zeta omega; >= 1 keeps its sampling band a bound (ours)",
+     "[1, 100]"},
+    {"estimation.observer2_pulse_accel", HAPTEL_PARAM_NUMBER, "rad/s²", "8",
+     "momentum_observer2: as observer_pulse_accel, for its sampling band (ours; 0: off)", "[0, 1e4]"},
     {"estimation.isolation_threshold", HAPTEL_PARAM_NUMBER_LIST, "N·m", "2,2,2,0.5,0.5,0.5",
      "|tau_k| above which a joint counts for contact isolation (ours: above friction-model error)", "[0, 1000]"},
     {"estimation.hand_inertia", HAPTEL_PARAM_BOOL, "", "false",

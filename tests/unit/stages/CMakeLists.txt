@@ -6,7 +6,7 @@ haptel_add_test(test_stages
   SOURCES test_clutch.cpp test_pose_map.cpp test_grasp_map.cpp test_ik_dls.cpp test_limits.cpp
           test_estimator_static.cpp test_momentum_observer.cpp test_isolation.cpp test_contact_locator.cpp test_haptic_map.cpp
           test_safety_monitor.cpp test_stage_config.cpp test_pipeline.cpp
-          test_hand_inertia.cpp test_observer_estimator.cpp
+          test_hand_inertia.cpp test_observer_estimator.cpp test_momentum_observer2.cpp
   LIBRARIES haptel_stages)
 target_compile_definitions(test_stages PRIVATE ${_urdf})
 haptel_add_test(test_stages_alloc SOURCES test_pipeline_alloc.cpp LIBRARIES haptel_test_alloc_counter haptel_stages)

@@ -70,7 +70,7 @@ TEST(StageConfig, BadValuesNameTheKeyAndWhatWasExpected) {
   };
   const Case cases[] = {
       {"estimation.k_tau", "13.2,13.2", "estimation.k_tau: expected 6 numbers, got 2"},
-      {"estimation.estimator", "kalman", "expected static or momentum_observer"},
+      {"estimation.estimator", "kalman", "expected static, momentum_observer or momentum_observer2"},
       {"estimation.arm_wrench_map", "pinv", "expected consistent, paper_literal, contact_link or contact_point"},
       {"haptic_map.hold", "max", "expected peak_hold or latest"},
       {"haptic_map.direction", "normal", "haptic_map.direction: expected force or surface_normal"},
