@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -159,7 +160,7 @@ TEST(EpisodePlanner, AnObstacleIsReachedOnlyByItsApproach) {
 TEST(ContactBench, SmallRunCountsAddUp) {
   const ContactBenchRun run = run_contact_bench(small_options(24));
   ASSERT_EQ(run.episodes.size(), 24u);
-  ASSERT_EQ(run.estimators.size(), 3u);
+  ASSERT_EQ(run.estimators.size(), estimator_names().size());
   int64_t events = 0;
   for (const auto& ep : run.episodes) {
     EXPECT_GT(ep.cycles_scored, 0);
@@ -236,9 +237,9 @@ TEST(ContactBench, SmallRunCountsAddUp) {
     EXPECT_LE(m.missed_10N_hidden, m.events_10N - m.events_10N_observable);
     EXPECT_LE(m.slow_arm_events_visible_at_onset, m.slow_arm_events);
     EXPECT_LE(m.slow_arm_events, m.slow_events);
-    // Isolation gates only the momentum observer's arm channel (contact_point); the Eq. 13 maps render
+    // Isolation gates only the momentum observers' arm channel (contact_point); the Eq. 13 maps render
     // whatever τ_k is, so nothing is hidden from the static estimators.
-    EXPECT_EQ(m.isolation_gated, run.estimators[e] == "momentum_observer") << run.estimators[e];
+    EXPECT_EQ(m.isolation_gated, run.estimators[e].rfind("momentum_observer", 0) == 0) << run.estimators[e];
     if (!m.isolation_gated) {
       EXPECT_EQ(m.hidden_arm_cycles, 0);
     }
@@ -292,7 +293,8 @@ TEST(ContactBench, SmallRunCountsAddUp) {
     if (lines == 0) {
       EXPECT_NE(line.find(",momentum_observer_torque_visible_ms"), std::string::npos) << line;
     }
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 9 + 3 * 3) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 9 + 3 * static_cast<std::ptrdiff_t>(run.estimators.size()))
+        << line;
     ++lines;
   }
   EXPECT_EQ(lines, 1 + events);

@@ -93,8 +93,9 @@ constexpr config::SchemaEntry kStageSchema[] = {
      "omega^2 (ours)",
      "(0, 1e5]"},
     {"estimation.observer2_damping", HAPTEL_PARAM_NUMBER, "", "1",
-     "momentum_observer2: damping ratio zeta, L1 = 2 zeta omega; >= 1 keeps its sampling band a bound (ours)",
-     "[1, 100]"},
+     "momentum_observer2: damping ratio zeta, L1 = 2 zeta omega; >= 1: no overshoot and its sampling band a strict "
+     "bound; below 1 a faster rise, the band short by the undershoot exp(-pi zeta / sqrt(1 - zeta^2)) (ours)",
+     "[0.5, 100]"},
     {"estimation.observer2_pulse_accel", HAPTEL_PARAM_NUMBER, "rad/s²", "8",
      "momentum_observer2: as observer_pulse_accel, for its sampling band (ours; 0: off)", "[0, 1e4]"},
     {"estimation.isolation_threshold", HAPTEL_PARAM_NUMBER_LIST, "N·m", "2,2,2,0.5,0.5,0.5",

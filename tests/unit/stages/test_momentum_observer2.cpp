@@ -25,8 +25,8 @@ using haptel::stages::MomentumObserver;
 using haptel::stages::MomentumObserver2;
 using haptel::stages::MomentumObserver2Config;
 using haptel::stages::MomentumObserverConfig;
-using haptel::stages::observer_dynamics;
 using haptel::stages::Observer2Estimator;
+using haptel::stages::observer_dynamics;
 using haptel::stages::StaticEstimatorConfig;
 
 namespace {
@@ -215,8 +215,8 @@ TEST(Observer2Estimator, AHandLoadNeverReachesTheArmAndAnArmContactDoes) {
   for (int k = 0; k < 400; ++k) {
     const bool arm_touched = k >= 200;
     const Vector6 w_load_B = weight + (k >= 50 ? push : Vector6::Zero());
-    est.tau = model.gravity(q) - in.J_B_S.transpose() * (w_load_B - weight) -
-              (arm_touched ? arm_contact : Vector6::Zero());
+    est.tau =
+        model.gravity(q) - in.J_B_S.transpose() * (w_load_B - weight) - (arm_touched ? arm_contact : Vector6::Zero());
     dut.update(in, w_load_B, 0.008, est);
     if (!arm_touched) worst_hand_leak = std::max(worst_hand_leak, est.tau_k.cwiseAbs().maxCoeff());
   }
