@@ -50,6 +50,23 @@ TEST(StageConfig, DefaultsAreThePapersValues) {
   EXPECT_EQ(c.safety.protective.joint_torque_Nm, v6(42, 42, 42, 10, 10, 10));
 }
 
+TEST(StageConfig, TheSecondOrderObserverIsSelectableWithItsOwnSettings) {
+  auto v = default_stage_values();
+  v.set("estimation.estimator", "momentum_observer2");
+  v.set("estimation.observer2_bandwidth", "250,250,250,150,150,120");
+  v.set("estimation.observer2_damping", "0.8");
+  v.set("estimation.observer2_pulse_accel", "0");
+  const PipelineConfig c = read_pipeline_config(v);
+  EXPECT_EQ(c.estimator, EstimatorKind::MomentumObserver2);
+  EXPECT_EQ(c.observer2.bandwidth, v6(250, 250, 250, 150, 150, 120));
+  EXPECT_EQ(c.observer2.damping, 0.8);
+  EXPECT_EQ(c.observer2.pulse_accel, 0.0);
+  // The defaults: 150 rad/s on every joint, critically damped.
+  const PipelineConfig d = read_pipeline_config(default_stage_values());
+  EXPECT_EQ(d.observer2.bandwidth, Vector6::Constant(150.0));
+  EXPECT_EQ(d.observer2.damping, 1.0);
+}
+
 TEST(StageConfig, ModelSpecFollowsTheRobotSection) {
   auto v = default_stage_values();
   v.set("robot.hand_mass", "0.7");
