@@ -86,8 +86,11 @@ config::Values estimator_values(const std::string& name) {
     v.set("estimation.hand_inertia", "true");
   } else if (name == "momentum_observer2") {
     // The same, with the second-order observer (momentum_observer2.hpp) in place of the first-order one:
-    // the rest of the arm chain as above, so the two differ in the observer alone.
+    // the rest of the arm chain as above, so the two differ in the observer alone. 120 rad/s on every
+    // joint (its default): on 1,000 episodes at 8 ms the widest bandwidth that stays within 0.1 false
+    // alarms / min (150 rad/s: 0.24 / min, p95 24 ms instead of 32).
     v.set("estimation.estimator", "momentum_observer2");
+    v.set("estimation.observer2_bandwidth", "120,120,120,120,120,120");
     v.set("estimation.arm_wrench_map", "contact_point");
     v.set("estimation.isolation_threshold", "1.5,1.5,1.5,0.4,0.4,0.4");
     v.set("estimation.hand_inertia", "true");

@@ -32,7 +32,7 @@ namespace haptel::stages {
 struct MomentumObserver2Config {
   // ω per joint, rad/s: the motor-current noise (the same in amperes on every joint) is large against the
   // wrist joints' small contact torques, so they need more averaging than the base joints.
-  Vector6 bandwidth = Vector6::Constant(150.0);
+  Vector6 bandwidth = Vector6::Constant(120.0);
   // ζ: >= 1 no overshoot, and sampling_uncertainty() is a strict bound (the response to a momentum
   // error never changes sign); below 1 a faster rise, the band short by the undershoot
   // e^(−πζ/√(1−ζ²)) of that response (4.6 % at 0.7).

@@ -88,7 +88,7 @@ constexpr config::SchemaEntry kStageSchema[] = {
      "by a torque pulse no current sample shows; that period's unexplained momentum is taken as sampling error, not "
      "contact (ours; 0: off)",
      "[0, 1e4]"},
-    {"estimation.observer2_bandwidth", HAPTEL_PARAM_NUMBER_LIST, "rad/s", "150,150,150,150,150,150",
+    {"estimation.observer2_bandwidth", HAPTEL_PARAM_NUMBER_LIST, "rad/s", "120,120,120,120,120,120",
      "momentum_observer2: natural frequency omega per joint of its second-order response L2 / (s^2 + L1 s + L2), L2 = "
      "omega^2 (ours)",
      "(0, 1e5]"},

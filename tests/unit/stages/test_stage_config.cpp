@@ -61,9 +61,9 @@ TEST(StageConfig, TheSecondOrderObserverIsSelectableWithItsOwnSettings) {
   EXPECT_EQ(c.observer2.bandwidth, v6(250, 250, 250, 150, 150, 120));
   EXPECT_EQ(c.observer2.damping, 0.8);
   EXPECT_EQ(c.observer2.pulse_accel, 0.0);
-  // The defaults: 150 rad/s on every joint, critically damped.
+  // The defaults: 120 rad/s on every joint, critically damped.
   const PipelineConfig d = read_pipeline_config(default_stage_values());
-  EXPECT_EQ(d.observer2.bandwidth, Vector6::Constant(150.0));
+  EXPECT_EQ(d.observer2.bandwidth, Vector6::Constant(120.0));
   EXPECT_EQ(d.observer2.damping, 1.0);
 }
 
