@@ -63,3 +63,4 @@ void expect_no_allocations(const char* estimator) {
 
 TEST(PipelineAlloc, StaticEstimatorCycleNeverAllocates) { expect_no_allocations("static"); }
 TEST(PipelineAlloc, MomentumObserverCycleNeverAllocates) { expect_no_allocations("momentum_observer"); }
+TEST(PipelineAlloc, SecondOrderObserverCycleNeverAllocates) { expect_no_allocations("momentum_observer2"); }
