@@ -251,9 +251,9 @@ ContactEstimate Pipeline::Impl::estimate(EstimatorInput& in, double dt, Vector6&
   }
   if (bias_taken < cfg.bias_samples) add_bias_sample(in.w_S, in.T_B_S.linear());
   ContactEstimate est;
-  // With the observer, every arm output comes from its τ_k: Eq. 10's τ_k, its isolation and the contact
+  // With an observer, every arm output comes from its τ_k: Eq. 10's τ_k, its isolation and the contact
   // locator's search on it would only be overwritten (the locator is most of the cycle's time).
-  if (observer)
+  if (observer || observer2)
     estimator.estimate_hand(in, est);
   else
     estimator.estimate(in, est);
