@@ -294,7 +294,11 @@ class BulletBackend final : public sdk::Backend {
     SimSettings settings;
     settings.dt = 1.0 / cfg_.physics_hz;
     settings.solver_iterations = cfg_.solver_iterations;
-    settings.servo_refresh_steps = substeps_;
+    // The servo's inverse-inertia columns every step: solved against columns up to a period old, the
+    // impulses it reports (the motor currents) are not the torques the motion needed, by 1.5 % of joint
+    // 1's inertial torque and 4-5 % of joint 5's in a brisk motion, which a dynamic calibration reads as
+    // a wrong K_tau. Costs 0.1 ms of physics per period.
+    settings.servo_refresh_steps = 1;
     sim_ = std::make_unique<Simulation>(std::move(spec), std::move(layout), std::move(scene), settings);
     sim_->reset_arm(q0);
     servo_->hold_at(current_q());

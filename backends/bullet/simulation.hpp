@@ -29,9 +29,11 @@ namespace haptel::bullet {
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
 struct SimSettings {
-  double dt = 0.001;            // physics step, s
-  int solver_iterations = 10;   // sequential-impulse iterations per step
-  int servo_refresh_steps = 8;  // how often the servo's inverse-inertia columns are recomputed (steps)
+  double dt = 0.001;           // physics step, s
+  int solver_iterations = 10;  // sequential-impulse iterations per step
+  // How often the servo's inverse-inertia columns are recomputed (steps); between refreshes the impulses
+  // it reports drift from the torques the motion needed (the backend refreshes every step).
+  int servo_refresh_steps = 8;
 };
 
 // One contact the robot has, from Bullet's manifolds (or a scripted force), during the last step.
