@@ -393,40 +393,47 @@ TEST(ContactBench, RefusesBadOptions) {
   EXPECT_THROW(run_contact_bench(o), BenchError);
 }
 
-// A robot whose motors miss the nominal K_tau by 30 % (signs +,-,+,-,+,-): the dynamic identification
-// (a Fourier excitation, the full rigid-body dynamics with a rotor inertia per joint) must find joints
-// 2-4 within 2 %, give joints 1 and 5 (inertia-dominated) a K_tau nearer the truth than the nominal one,
-// and say which joints it could not identify (the last wrist joint: almost no inertia to see) with
-// every joint's standard error.
+// A robot whose motors miss the nominal K_tau by 30 % (signs +,-,+,-,+,-) and whose hand weighs 30 % more
+// than the URDF's: the dynamic identification (a Fourier excitation, the rigid-body dynamics with the
+// payload the sensor weighed, a rotor inertia per joint) must find joints 1-5 within 2 % of the simulated
+// K_tau, report every joint's standard error, and say which joint it could not identify (the last wrist
+// joint: a few g·m² of inertia, no gravity torque to see), and weigh the hand.
 TEST(ContactBench, DynamicCalibrationIdentifiesTheJointsAtThirtyPerCentMismatch) {
   auto o = small_options(1);
   o.estimators = {"momentum_observer"};
   o.calibration = "dynamic";
   o.backend_params = {{"mismatch", "0.3"}};
   const ContactBenchRun run = run_contact_bench(o);
-  ASSERT_EQ(run.calibration.size(), 3u);
+  ASSERT_EQ(run.calibration.size(), 5u);
   EXPECT_EQ(run.calibration_source.rfind("dynamic", 0), 0u) << run.calibration_source;
   EXPECT_NE(run.calibration_source.find("K_tau relative standard error"), std::string::npos) << run.calibration_source;
-  std::vector<double> k_tau;
-  for (const auto& [k, v] : run.calibration)
-    if (k == "estimation.k_tau") {
-      std::stringstream in(v);
-      for (std::string item; std::getline(in, item, ',');) k_tau.push_back(std::stod(item));
-    }
+  auto list = [&](const std::string& key) {
+    std::vector<double> xs;
+    for (const auto& [k, v] : run.calibration)
+      if (k == key) {
+        std::stringstream in(v);
+        for (std::string item; std::getline(in, item, ',');) xs.push_back(std::stod(item));
+      }
+    return xs;
+  };
+  const auto k_tau = list("estimation.k_tau");
   ASSERT_EQ(k_tau.size(), 6u);
   const double nominal[6] = {13.2, 13.2, 13.2, 9.3, 9.3, 9.3};
-  for (int j = 0; j < 6; ++j) {
+  for (int j = 0; j < 5; ++j) {
     const double truth = nominal[j] * (j % 2 == 0 ? 1.3 : 0.7);
-    SCOPED_TRACE("joint " + std::to_string(j + 1));
-    const double k = k_tau[static_cast<std::size_t>(j)];
-    if (j >= 1 && j <= 3) {
-      EXPECT_NEAR(k, truth, 0.02 * truth);
-    }
-    if (j == 0 || j == 4) {
-      EXPECT_LT(std::abs(k - truth), std::abs(nominal[j] - truth));
-    }
+    EXPECT_NEAR(k_tau[static_cast<std::size_t>(j)], truth, 0.02 * truth) << "joint " << j + 1;
   }
   EXPECT_NE(run.calibration_source.find("joint(s) 6 kept nominal"), std::string::npos) << run.calibration_source;
+  // The simulated hand: the URDF's 0.5 kg with the mismatch, its CoG 2, -2, 4 mm off the URDF's (0, 0,
+  // 60 mm). Tolerances: 2 % and 3 mm, what the soft wrist's sag under the hand's weight (m g c_z / k ≈
+  // 0.02 rad, 1.3 mm at the CoG) and the motion's unmodelled inertial loads leave.
+  const auto mass = list("robot.hand_mass"), cog = list("robot.hand_cog");
+  ASSERT_EQ(mass.size(), 1u);
+  ASSERT_EQ(cog.size(), 3u);
+  EXPECT_NEAR(mass[0], 0.5 * 1.3, 0.02 * 0.65);
+  EXPECT_NEAR(cog[0], 0.002, 0.003);
+  EXPECT_NEAR(cog[1], -0.002, 0.003);
+  EXPECT_NEAR(cog[2], 0.064, 0.003);
 }
 
 TEST(ContactBench, AutoCalibrationFindsTheSimulatedRobotsTorqueConstantsAndFriction) {

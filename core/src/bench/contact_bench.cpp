@@ -152,11 +152,19 @@ struct Shared {
   std::vector<EpisodeResult> results;  // by position in `indices`
 };
 
+// The default stage values with the sweep's calibration: the model must carry the hand the pipelines
+// are given (a dynamic calibration's identified payload).
+config::Values calibrated_defaults(const Shared& s) {
+  config::Values v = stages::default_stage_values();
+  for (const auto& [key, value] : s.calibration) v.set(key, value);
+  return v;
+}
+
 class Worker {
  public:
   explicit Worker(Shared& s)
       : s_(s),
-        model_(stages::model_spec_from_config(stages::default_stage_values(), s.urdf)),
+        model_(stages::model_spec_from_config(calibrated_defaults(s), s.urdf)),
         table_(truth::scene_shapes_from_file("").front()),
         planner_(model_, truth::robot_shapes_from_urdf(s.urdf, model_.link_names()), table_, s.opt.planner) {
     for (const auto& name : s.estimators) {
@@ -512,9 +520,18 @@ std::vector<std::pair<std::string, std::string>> sweep_calibration(
   for (int j = 0; j < 6; ++j)
     if (!result.fit.k_tau_fitted[static_cast<std::size_t>(j)])
       kept += (kept.empty() ? "" : ",") + std::to_string(j + 1);
-  text << (kept.empty() ? std::string() : "; K_tau of joint(s) " + kept + " kept nominal") << ")";
+  text << (kept.empty() ? std::string() : "; K_tau of joint(s) " + kept + " kept nominal");
+  // The dynamic identification also gives the estimators the hand the sensor weighed.
+  if (dynamic)
+    text << "; hand " << std::setprecision(4) << result.hand.mass_kg << " ± " << std::setprecision(2)
+         << result.hand.mass_se_kg << " kg, CoG in E " << std::setprecision(3) << result.hand_cog_E.x() << ","
+         << result.hand_cog_E.y() << "," << result.hand_cog_E.z() << " m";
+  text << ")";
   source = text.str();
-  return calib::calibration_values(result.fit);
+  auto values = calib::calibration_values(result.fit);
+  if (dynamic)
+    for (auto& hand : calib::payload_values(result)) values.push_back(std::move(hand));
+  return values;
 }
 
 }  // namespace

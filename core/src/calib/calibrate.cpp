@@ -136,20 +136,25 @@ CalibrationResult calibrate(plugin::BackendInstance& backend, double period_s, c
   hold.mode = HAPTEL_CMD_HOLD;
   hold.t_ns = state.t_ns;
   if (backend.write_command(hold) != HAPTEL_OK) backend.stop();
-  result.hand = fit_hand_payload(model, samples);
-  result.fit = fit_joint_model(model, result.hand.offset_S, samples, options.fit);
+  result.hand = fit_hand_payload(model, samples, options.payload);
+  result.hand_cog_E = model.T_S_E().inverse() * result.hand.cog_S;
+  result.fit = fit_joint_model(model, result.hand, samples, options.fit);
+  result.samples = std::move(samples);
   return result;
 }
 
 CalibrationOptions dynamic_identification(CalibrationOptions o) {
   o.kind = ExcitationKind::Fourier;
-  o.excitation.duration_s = std::max(o.excitation.duration_s, 120.0);
+  o.excitation.duration_s = std::max(o.excitation.duration_s, 240.0);
   // Above the series' top harmonic (0.6 Hz), below the soft hand's ringing and the 62.5 Hz Nyquist of 8 ms.
   o.fit.signal_filter_hz = 2.0;
   // A fitted K_τ replaces the config's where its standard error is at most 2 %, the accuracy asked of it:
   // the config's value may be tens of per cent off (a second-hand robot's own motors).
   o.fit.max_k_tau_se = 0.02;
   o.fit.fit_rotor_inertia = true;
+  o.fit.hand_from_payload = true;
+  o.payload.max_accel = 0.0;
+  o.payload.filter_hz = o.fit.signal_filter_hz;
   return o;
 }
 
@@ -157,6 +162,13 @@ std::vector<std::pair<std::string, std::string>> calibration_values(const JointF
   return {{"estimation.k_tau", joint_list(fit.k_tau)},
           {"estimation.friction_L", joint_list(fit.friction_L)},
           {"estimation.friction_viscous", joint_list(fit.friction_viscous)}};
+}
+
+std::vector<std::pair<std::string, std::string>> payload_values(const CalibrationResult& r) {
+  std::ostringstream mass, cog;
+  mass << std::setprecision(6) << r.hand.mass_kg;
+  cog << std::setprecision(6) << r.hand_cog_E.x() << "," << r.hand_cog_E.y() << "," << r.hand_cog_E.z();
+  return {{"robot.hand_mass", mass.str()}, {"robot.hand_cog", cog.str()}};
 }
 
 std::string calibration_yaml(const CalibrationResult& r, const std::string& source) {
@@ -179,7 +191,9 @@ std::string calibration_yaml(const CalibrationResult& r, const std::string& sour
     << "\n"
     << "# hand on the wrist sensor: " << std::setprecision(4) << r.hand.mass_kg << " kg, CoG in S "
     << r.hand.cog_S.transpose() << " m, sensor offset " << joint_list(r.hand.offset_S) << " (force fit RMS "
-    << r.hand.residual_rms_N << " N)\n";
+    << r.hand.residual_rms_N << " N)\n"
+    << "# hand standard errors: mass " << r.hand.mass_se_kg << " kg, CoG " << r.hand.cog_se_m.transpose()
+    << " m, sensor offset " << joint_list(r.hand.offset_se) << "\n";
   std::string kept;
   for (int j = 0; j < 6; ++j)
     if (!r.fit.k_tau_fitted[static_cast<std::size_t>(j)]) kept += (kept.empty() ? "" : ", ") + std::to_string(j + 1);
@@ -190,6 +204,11 @@ std::string calibration_yaml(const CalibrationResult& r, const std::string& sour
     << "estimation:\n";
   for (const auto& [key, value] : calibration_values(r.fit))
     s << "  " << key.substr(key.find('.') + 1) << ": [" << value << "]\n";
+  // The hand the sensor weighed: the gravity compensation's (robot.hand_mass, robot.hand_cog).
+  if (r.hand.mass_kg > 0.0) {
+    const auto hand = payload_values(r);
+    s << "robot:\n  hand_mass: " << hand[0].second << "\n  hand_cog: [" << hand[1].second << "]\n";
+  }
   return s.str();
 }
 

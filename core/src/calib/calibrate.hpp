@@ -10,6 +10,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "calib/excitation.hpp"
 #include "calib/excitation_design.hpp"
@@ -29,6 +30,7 @@ struct CalibrationOptions {
   ExcitationSettings excitation;
   FourierSettings fourier;
   JointFitSettings fit;
+  HandPayloadSettings payload;
   double clearance_m = 0.02;             // minimum link-to-scene distance of the planned motion (the
                                          // UR5 upper arm stands 2.9 cm above its table when upright)
   double max_tracking_error_rad = 0.05;  // per joint, while moving
@@ -39,9 +41,11 @@ struct CalibrationResult {
   Vector6 excitation_condition = Vector6::Zero();  // Fourier: the chosen series' per-joint condition numbers
   JointFit fit;
   HandPayload hand;
+  Eigen::Vector3d hand_cog_E = Eigen::Vector3d::Zero();  // hand.cog_S in the model's hand frame E
   int cycles = 0;
-  double min_clearance_m = 0.0;         // of the planned motion
-  double max_tracking_error_rad = 0.0;  // measured
+  double min_clearance_m = 0.0;            // of the planned motion
+  double max_tracking_error_rad = 0.0;     // measured
+  std::vector<CalibrationSample> samples;  // the swinging phase's, as the fits got them
 };
 
 // The smallest link-to-scene distance along the planned motion (sampled every step_s). `truth` holds
@@ -67,5 +71,8 @@ CalibrationResult calibrate(plugin::BackendInstance& backend, double period_s, c
 std::string calibration_yaml(const CalibrationResult& result, const std::string& source);
 // The same values as `--set` overrides (key=value), e.g. for a pipeline's config::Values.
 std::vector<std::pair<std::string, std::string>> calibration_values(const JointFit& fit);
+// The identified hand as overrides (robot.hand_mass, robot.hand_cog in E): the gravity compensation's
+// and the model's hand.
+std::vector<std::pair<std::string, std::string>> payload_values(const CalibrationResult& result);
 
 }  // namespace haptel::calib

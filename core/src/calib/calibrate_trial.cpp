@@ -69,26 +69,54 @@ std::vector<std::string> calibration_overrides_from_file(const std::string& path
     throw CalibrationError(path + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
   }
   const std::set<std::string> allowed = {"k_tau", "friction_L", "friction_viscous"};
-  if (!root.IsMap() || root.size() != 1 || !root["estimation"] || !root["estimation"].IsMap())
-    throw CalibrationError(path + ":" + std::to_string(root.Mark().line + 1) +
-                           ": expected one 'estimation:' block (what `haptel calibrate` writes)");
-  std::vector<std::string> out;
-  for (const auto& kv : root["estimation"]) {
-    const std::string key = kv.first.as<std::string>();
-    const std::string where = path + ":" + std::to_string(kv.first.Mark().line + 1) + ": estimation." + key;
-    if (!allowed.contains(key))
-      throw CalibrationError(where + ": unknown key (expected k_tau, friction_L or friction_viscous)");
-    if (!kv.second.IsSequence() || kv.second.size() != 6)
-      throw CalibrationError(where + ": expected a list of 6 numbers");
-    std::string list;
-    for (const auto& x : kv.second) {
+  auto line_of = [&](const YAML::Node& n) { return path + ":" + std::to_string(n.Mark().line + 1); };
+  if (!root.IsMap() || !root["estimation"] || !root["estimation"].IsMap())
+    throw CalibrationError(line_of(root) + ": expected one 'estimation:' block (what `haptel calibrate` writes)");
+  for (const auto& kv : root) {
+    const std::string block = kv.first.as<std::string>();
+    if (block != "estimation" && block != "robot")
+      throw CalibrationError(line_of(kv.first) + ": unknown block '" + block +
+                             "' (expected estimation and optionally robot)");
+  }
+  auto numbers = [&](const YAML::Node& list, const std::string& where) {
+    std::string out;
+    for (const auto& x : list) {
       try {
-        list += (list.empty() ? "" : ",") + std::to_string(x.as<double>());
+        out += (out.empty() ? "" : ",") + std::to_string(x.as<double>());
       } catch (const YAML::Exception&) {
         throw CalibrationError(where + ": expected numbers, got '" + x.as<std::string>() + "'");
       }
     }
-    out.push_back("estimation." + key + "=" + list);
+    return out;
+  };
+  std::vector<std::string> out;
+  for (const auto& kv : root["estimation"]) {
+    const std::string key = kv.first.as<std::string>();
+    const std::string where = line_of(kv.first) + ": estimation." + key;
+    if (!allowed.contains(key))
+      throw CalibrationError(where + ": unknown key (expected k_tau, friction_L or friction_viscous)");
+    if (!kv.second.IsSequence() || kv.second.size() != 6)
+      throw CalibrationError(where + ": expected a list of 6 numbers");
+    out.push_back("estimation." + key + "=" + numbers(kv.second, where));
+  }
+  if (const YAML::Node robot = root["robot"]) {
+    if (!robot.IsMap()) throw CalibrationError(line_of(robot) + ": robot: expected hand_mass and hand_cog");
+    for (const auto& kv : robot) {
+      const std::string key = kv.first.as<std::string>();
+      const std::string where = line_of(kv.first) + ": robot." + key;
+      if (key == "hand_mass") {
+        if (!kv.second.IsScalar()) throw CalibrationError(where + ": expected a number");
+        YAML::Node one(YAML::NodeType::Sequence);
+        one.push_back(kv.second);
+        out.push_back("robot.hand_mass=" + numbers(one, where));
+      } else if (key == "hand_cog") {
+        if (!kv.second.IsSequence() || kv.second.size() != 3)
+          throw CalibrationError(where + ": expected a list of 3 numbers");
+        out.push_back("robot.hand_cog=" + numbers(kv.second, where));
+      } else {
+        throw CalibrationError(where + ": unknown key (expected hand_mass or hand_cog)");
+      }
+    }
   }
   return out;
 }

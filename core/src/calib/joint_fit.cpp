@@ -64,11 +64,57 @@ std::vector<Vector6> velocities_for_acceleration(const std::vector<CalibrationSa
   return out;
 }
 
+// The model with the identified payload as its hand: mass and CoG from the sensor (CoG given in S, the
+// model wants it in the tip frame E), the URDF hand's rotational inertia scaled to that mass.
+model::RobotModel with_payload(const model::RobotModel& model, const HandPayload& hand) {
+  if (!(hand.mass_kg > 0.0)) throw CalibrationError("calibration: the payload's mass must be positive");
+  model::ModelSpec spec = model.spec();
+  spec.hand_mass_kg = hand.mass_kg;
+  spec.hand_cog_E = model.T_S_E().inverse() * hand.cog_S;
+  return model::RobotModel(spec);
+}
+
 }  // namespace
 
 HandPayload fit_hand_payload(const model::RobotModel& model, const std::vector<CalibrationSample>& samples) {
+  return fit_hand_payload(model, samples, HandPayloadSettings{});
+}
+
+HandPayload fit_hand_payload(const model::RobotModel& model, const std::vector<CalibrationSample>& samples,
+                             const HandPayloadSettings& settings) {
   const auto n = static_cast<Eigen::Index>(samples.size());
   if (n < 50) throw CalibrationError("calibration: " + std::to_string(n) + " samples are too few to identify the hand");
+  const double dt = (samples.back().t_s - samples.front().t_s) / static_cast<double>(n - 1);
+  const bool filter = settings.filter_hz > 0.0;
+  if (filter && !(dt > 0.0 && settings.filter_hz < 0.5 / dt))
+    throw CalibrationError("calibration: the payload filter's corner must lie below half the sampling rate");
+  // S's acceleration at every sample (the model's kinematics on the measured q, q̇, central differences
+  // of the filtered velocity): with `max_accel` only the quasi-static samples are fitted.
+  std::vector<bool> use(static_cast<std::size_t>(n), true);
+  if (settings.max_accel > 0.0) {
+    std::vector<Vector6> V_B(static_cast<std::size_t>(n));
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const CalibrationSample& s = samples[static_cast<std::size_t>(k)];
+      V_B[static_cast<std::size_t>(k)] = model.jacobian(model::Frame::Sensor, s.q) * s.qd;
+    }
+    if (filter)
+      for (int c = 0; c < 6; ++c) {
+        std::vector<double> v;
+        for (const auto& x : V_B) v.push_back(x[c]);
+        v = filtfilt(v, settings.filter_hz, dt);
+        for (std::size_t k = 0; k < v.size(); ++k) V_B[k][c] = v[k];
+      }
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const auto i0 = static_cast<std::size_t>(std::max<Eigen::Index>(0, k - 1));
+      const auto i1 = static_cast<std::size_t>(std::min<Eigen::Index>(n - 1, k + 1));
+      const double span = samples[i1].t_s - samples[i0].t_s;
+      const Vector6 dV = span > 0.0 ? Vector6((V_B[i1] - V_B[i0]) / span) : Vector6::Zero();
+      // The hand's CoG lies within ~0.1 m of S: α · 0.1 m counts like a linear acceleration.
+      const double a = dV.head<3>().norm() + 0.1 * dV.tail<3>().norm() +
+                       0.1 * V_B[static_cast<std::size_t>(k)].tail<3>().squaredNorm();
+      use[static_cast<std::size_t>(k)] = a <= settings.max_accel;
+    }
+  }
   // Unknowns x = [offset_f (3), offset_m (3), m, m c (3)].
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 * n, 10);
   Eigen::VectorXd y(6 * n);
@@ -84,7 +130,58 @@ HandPayload fit_hand_payload(const model::RobotModel& model, const std::vector<C
     A.block<3, 3>(6 * k + 3, 7) = -g_cross;  // (m c) × g_S = −g_S × (m c)
     y.segment<6>(6 * k) = s.w_S;
   }
-  const Eigen::VectorXd x = A.colPivHouseholderQr().solve(y);
+  if (filter) {
+    auto filter_rows = [&](auto&& get) {
+      for (int r = 0; r < 6; ++r) {
+        std::vector<double> v(static_cast<std::size_t>(n));
+        for (Eigen::Index k = 0; k < n; ++k) v[static_cast<std::size_t>(k)] = get(6 * k + r);
+        v = filtfilt(v, settings.filter_hz, dt);
+        for (Eigen::Index k = 0; k < n; ++k) get(6 * k + r) = v[static_cast<std::size_t>(k)];
+      }
+    };
+    for (int c = 0; c < 10; ++c) filter_rows([&](Eigen::Index i) -> double& { return A(i, c); });
+    filter_rows([&](Eigen::Index i) -> double& { return y[i]; });
+  }
+  if (settings.max_accel > 0.0) {
+    const auto kept = static_cast<Eigen::Index>(std::count(use.begin(), use.end(), true));
+    if (kept < 50)
+      throw CalibrationError("calibration: " + std::to_string(kept) +
+                             " quasi-static samples are too few to identify the hand (raise the payload's max_accel)");
+    Eigen::MatrixXd As(6 * kept, 10);
+    Eigen::VectorXd ys(6 * kept);
+    Eigen::Index row = 0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      if (!use[static_cast<std::size_t>(k)]) continue;
+      As.middleRows<6>(6 * row) = A.middleRows<6>(6 * k);
+      ys.segment<6>(6 * row) = y.segment<6>(6 * k);
+      ++row;
+    }
+    A = std::move(As);
+    y = std::move(ys);
+  }
+  const Eigen::Index m_rows = A.rows() / 6;
+  // Least squares with the force and moment rows weighted by their own residual variance (N vs N·m),
+  // from an unweighted first pass.
+  auto row_variances = [&](const Eigen::VectorXd& r, double& var_f, double& var_m) {
+    double sq_f = 0.0, sq_m = 0.0;
+    for (Eigen::Index k = 0; k < m_rows; ++k) {
+      sq_f += r.segment<3>(6 * k).squaredNorm();
+      sq_m += r.segment<3>(6 * k + 3).squaredNorm();
+    }
+    var_f = std::max(1e-12, sq_f / static_cast<double>(3 * m_rows));
+    var_m = std::max(1e-12, sq_m / static_cast<double>(3 * m_rows));
+  };
+  double var_f = 1.0, var_m = 1.0;
+  row_variances(A * A.colPivHouseholderQr().solve(y) - y, var_f, var_m);
+  Eigen::MatrixXd Aw = A;
+  Eigen::VectorXd yw = y;
+  for (Eigen::Index k = 0; k < m_rows; ++k) {
+    Aw.middleRows<3>(6 * k) /= std::sqrt(var_f);
+    yw.segment<3>(6 * k) /= std::sqrt(var_f);
+    Aw.middleRows<3>(6 * k + 3) /= std::sqrt(var_m);
+    yw.segment<3>(6 * k + 3) /= std::sqrt(var_m);
+  }
+  const Eigen::VectorXd x = Aw.colPivHouseholderQr().solve(yw);
   HandPayload p;
   p.offset_S = x.head<6>();
   p.mass_kg = x[6];
@@ -92,26 +189,50 @@ HandPayload fit_hand_payload(const model::RobotModel& model, const std::vector<C
     throw CalibrationError("calibration: the wrist sensor shows no hand weight (fitted mass " +
                            std::to_string(p.mass_kg) + " kg): is the sensor connected and the wrist turning?");
   p.cog_S = x.tail<3>() / p.mass_kg;
-  double sq = 0.0;
   const Eigen::VectorXd r = A * x - y;
-  for (Eigen::Index k = 0; k < n; ++k) sq += r.segment<3>(6 * k).squaredNorm();
-  p.residual_rms_N = std::sqrt(sq / static_cast<double>(3 * n));
+  double force_sq = 0.0;
+  for (Eigen::Index k = 0; k < m_rows; ++k) force_sq += r.segment<3>(6 * k).squaredNorm();
+  p.residual_rms_N = std::sqrt(force_sq / static_cast<double>(3 * m_rows));
+  const double sigma2 = (Aw * x - yw).squaredNorm() / static_cast<double>(std::max<Eigen::Index>(1, 6 * m_rows - 10));
+  const double scale2 = filter ? std::max(1.0, 1.0 / (2.0 * settings.filter_hz * dt)) : 1.0;
+  const Eigen::MatrixXd cov = scale2 * sigma2 * (Aw.transpose() * Aw).inverse();
+  for (int i = 0; i < 6; ++i) p.offset_se[i] = std::sqrt(std::max(0.0, cov(i, i)));
+  p.mass_se_kg = std::sqrt(std::max(0.0, cov(6, 6)));
+  for (int i = 0; i < 3; ++i) {
+    // c = h / m to first order: var c_i = (var h_i − 2 c_i cov(h_i, m) + c_i² var m) / m².
+    const double ci = p.cog_S[i];
+    const double v = cov(7 + i, 7 + i) - 2.0 * ci * cov(7 + i, 6) + ci * ci * cov(6, 6);
+    p.cog_se_m[i] = std::sqrt(std::max(0.0, v)) / p.mass_kg;
+  }
   return p;
 }
 
 JointFit fit_joint_model(const model::RobotModel& model, const Vector6& offset_S,
                          const std::vector<CalibrationSample>& samples, const JointFitSettings& settings) {
-  const model::RobotModel arm = model.with_hand_mass(0.0);
+  if (settings.hand_from_payload)
+    throw CalibrationError("calibration: hand_from_payload needs the identified hand (fit_hand_payload)");
+  HandPayload hand;
+  hand.offset_S = offset_S;
+  return fit_joint_model(model, hand, samples, settings);
+}
+
+JointFit fit_joint_model(const model::RobotModel& model, const HandPayload& hand,
+                         const std::vector<CalibrationSample>& samples, const JointFitSettings& settings) {
+  const Vector6& offset_S = hand.offset_S;
+  const bool payload = settings.hand_from_payload;
+  // The rigid body the motors move: the arm alone (the sensor gives the hand's load) or the arm with the
+  // identified payload.
+  const model::RobotModel arm = payload ? with_payload(model, hand) : model.with_hand_mass(0.0);
   const int h = settings.derivative_half_width;
   if (h < 1) throw CalibrationError("calibration: derivative_half_width must be at least 1");
-  const int n = static_cast<int>(samples.size()) - 2 * h;
-  if (n < 200)
+  const int n_all = static_cast<int>(samples.size()) - 2 * h;
+  if (n_all < 201)
     throw CalibrationError("calibration: " + std::to_string(samples.size()) + " samples, need at least " +
-                           std::to_string(200 + 2 * h) + " (a longer motion)");
+                           std::to_string(201 + 2 * h) + " (a longer motion)");
   // Rigid-body torques at every interior sample.
   const std::vector<Vector6> qd_smooth = velocities_for_acceleration(samples, settings.qdd_filter_hz);
-  Eigen::MatrixXd tau_rigid(n, 6), qdd_all(n, 6);
-  for (int k = 0; k < n; ++k) {
+  Eigen::MatrixXd tau_rigid(n_all, 6), qdd_all(n_all, 6);
+  for (int k = 0; k < n_all; ++k) {
     const CalibrationSample& s = samples[static_cast<std::size_t>(k + h)];
     const CalibrationSample& a = samples[static_cast<std::size_t>(k)];
     const CalibrationSample& b = samples[static_cast<std::size_t>(k + 2 * h)];
@@ -119,14 +240,25 @@ JointFit fit_joint_model(const model::RobotModel& model, const Vector6& offset_S
     if (!(span > 0.0)) throw CalibrationError("calibration: sample times must increase");
     const Vector6 qdd =
         (qd_smooth[static_cast<std::size_t>(k + 2 * h)] - qd_smooth[static_cast<std::size_t>(k)]) / span;
-    const Eigen::Matrix3d R_B_S = model.pose(model::Frame::Sensor, s.q).linear();
-    const Vector6 d = s.w_S - offset_S;
-    Vector6 w_load_B;
-    w_load_B << R_B_S * d.head<3>(), R_B_S * d.tail<3>();
-    const Vector6 tau_hand = model.jacobian(model::Frame::Sensor, s.q).transpose() * w_load_B;
+    Vector6 tau_hand = Vector6::Zero();
+    if (!payload) {
+      const Eigen::Matrix3d R_B_S = model.pose(model::Frame::Sensor, s.q).linear();
+      const Vector6 d = s.w_S - offset_S;
+      Vector6 w_load_B;
+      w_load_B << R_B_S * d.head<3>(), R_B_S * d.tail<3>();
+      tau_hand = model.jacobian(model::Frame::Sensor, s.q).transpose() * w_load_B;
+    }
     qdd_all.row(k) = qdd.transpose();
     tau_rigid.row(k) = (arm.mass(s.q) * qdd + arm.coriolis(s.q, s.qd) + arm.gravity(s.q) - tau_hand).transpose();
   }
+  // Row k of the fit is sample k + h + 1 (the first interior sample only opens the first period).
+  const int n = n_all - 1;
+  const bool mean = settings.current_is_period_mean;
+  auto period = [&](const Eigen::MatrixXd& m) -> Eigen::MatrixXd {
+    return mean ? Eigen::MatrixXd(0.5 * (m.topRows(n) + m.bottomRows(n))) : Eigen::MatrixXd(m.bottomRows(n));
+  };
+  tau_rigid = period(tau_rigid);
+  qdd_all = period(qdd_all);
 
   const double dt_mean = (samples.back().t_s - samples.front().t_s) / static_cast<double>(samples.size() - 1);
   if (settings.signal_filter_hz > 0.0 && !(settings.signal_filter_hz < 0.5 / dt_mean))
@@ -144,11 +276,10 @@ JointFit fit_joint_model(const model::RobotModel& model, const Vector6& offset_S
     Eigen::MatrixX3d A(n, 3);
     Eigen::VectorXd y(n);
     for (int k = 0; k < n; ++k) {
-      const CalibrationSample& s = samples[static_cast<std::size_t>(k + h)];
-      const double v = s.qd[j];
+      const CalibrationSample& s = samples[static_cast<std::size_t>(k + h + 1)];
       A(k, 0) = tau_rigid(k, j);
-      A(k, 1) = std::tanh(0.5 * settings.friction_slope * v);
-      A(k, 2) = v;
+      A(k, 1) = std::tanh(0.5 * settings.friction_slope * s.qd[j]);
+      A(k, 2) = s.qd[j];
       y[k] = s.current_A[j];
     }
     Eigen::VectorXd qdd_j = qdd_all.col(j);

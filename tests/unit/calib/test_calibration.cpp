@@ -42,13 +42,21 @@ struct Planted {
   Eigen::Vector3d cog_S = Eigen::Vector3d(0.002, -0.001, 0.07);
 };
 
+// rigid_hand: the motors carry the planted hand's full rigid-body dynamics (what a dynamic excitation
+// meets), not only the quasi-static load the sensor reports.
 std::vector<CalibrationSample> synthetic_samples(const RobotModel& model, const Planted& p, double current_noise_A,
-                                                 const Excitation& motion, const Vector6& rotor = Vector6::Zero()) {
+                                                 const Excitation& motion, const Vector6& rotor = Vector6::Zero(),
+                                                 bool rigid_hand = false) {
   const RobotModel arm = model.with_hand_mass(0.0);
+  haptel::model::ModelSpec with_hand = model.spec();
+  with_hand.hand_mass_kg = p.hand_kg;
+  with_hand.hand_cog_E = model.T_S_E().inverse() * p.cog_S;
+  const RobotModel loaded(with_hand);
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0.0, 1.0);
   std::vector<CalibrationSample> out;
   const double dt = 0.008, h = 1e-5;
+  Vector6 tau_last = Vector6::Zero();
   for (double t = motion.approach_end_s(); t <= motion.end_s(); t += dt) {
     CalibrationSample s;
     s.t_s = t;
@@ -63,11 +71,18 @@ std::vector<CalibrationSample> synthetic_samples(const RobotModel& model, const 
     s.w_S = p.offset_S + load_S;
     Vector6 load_B;
     load_B << R_B_S * load_S.head<3>(), R_B_S * load_S.tail<3>();
-    const Vector6 tau_motor = arm.mass(s.q) * qdd + arm.coriolis(s.q, s.qd) + arm.gravity(s.q) -
-                              model.jacobian(Frame::Sensor, s.q).transpose() * load_B;
+    const Vector6 tau_motor =
+        (rigid_hand ? Vector6(loaded.mass(s.q) * qdd + loaded.coriolis(s.q, s.qd) + loaded.gravity(s.q))
+                    : Vector6(arm.mass(s.q) * qdd + arm.coriolis(s.q, s.qd) + arm.gravity(s.q) -
+                              model.jacobian(Frame::Sensor, s.q).transpose() * load_B)) +
+        rotor.cwiseProduct(qdd);
+    // The current a drive reports is the period's mean (what the Bullet backend does): the rigid-body
+    // torque averaged over the period, the friction at the velocity the servo held through it.
+    const Vector6 tau_period = out.empty() ? tau_motor : Vector6(0.5 * (tau_motor + tau_last));
+    tau_last = tau_motor;
     for (int j = 0; j < 6; ++j) {
       const double friction = p.L[j] * std::tanh(25.0 * s.qd[j]) + p.b[j] * s.qd[j];
-      s.current_A[j] = (tau_motor[j] + rotor[j] * qdd[j] + friction) / p.k_tau[j] + current_noise_A * noise(rng);
+      s.current_A[j] = (tau_period[j] + friction) / p.k_tau[j] + current_noise_A * noise(rng);
     }
     out.push_back(s);
   }
@@ -183,6 +198,22 @@ TEST(CalibrationFile, RoundTripsAndNamesTheLineOfABadKey) {
     EXPECT_NE(std::string(e.what()).find(bad + ":3: estimation.observer_gain: unknown key"), std::string::npos)
         << e.what();
   }
+  // The identified hand goes to robot.hand_mass / robot.hand_cog (the gravity compensation's).
+  r.hand.mass_kg = 0.64;
+  r.hand_cog_E = Eigen::Vector3d(0.001, -0.004, 0.065);
+  std::ofstream(good) << calibration_yaml(r, "a test");
+  const auto with_hand = calibration_overrides_from_file(good);
+  ASSERT_EQ(with_hand.size(), 5u);
+  EXPECT_EQ(with_hand[3].rfind("robot.hand_mass=0.64", 0), 0u) << with_hand[3];
+  EXPECT_EQ(with_hand[4].rfind("robot.hand_cog=0.001", 0), 0u) << with_hand[4];
+  EXPECT_NE(with_hand[4].find(",-0.004"), std::string::npos) << with_hand[4];
+  std::ofstream(bad) << "estimation:\n  k_tau: [1, 2, 3, 4, 5, 6]\nrobot:\n  hand_mass: 0.6\n  urdf: x.urdf\n";
+  try {
+    (void)calibration_overrides_from_file(bad);
+    FAIL() << "expected a CalibrationError";
+  } catch (const CalibrationError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad + ":5: robot.urdf: unknown key"), std::string::npos) << e.what();
+  }
   std::ofstream(bad) << "estimation:\n  k_tau: [1, 2, 3]\n";
   EXPECT_THROW((void)calibration_overrides_from_file(bad), CalibrationError);
   EXPECT_THROW((void)calibration_overrides_from_file((dir / "missing.yaml").string()), CalibrationError);
@@ -243,9 +274,13 @@ TEST(CalibrationFit, TheFourierExcitationIdentifiesEveryJointWhoseInertiaShows) 
   Planted p;
   p.k_tau = (Vector6() << 17.16, 9.24, 17.16, 6.51, 12.09, 6.51).finished();  // 30 % off the nominal values
   const Vector6 rotor = (Vector6() << 0.2, 0.2, 0.1, 0.0, 0.0, 0.0).finished();
-  const auto samples = synthetic_samples(model, p, 0.02, motion, rotor);
-  const HandPayload hand = fit_hand_payload(model, samples);
-  const JointFit fit = fit_joint_model(model, hand.offset_S, samples, o.fit);
+  const auto samples = synthetic_samples(model, p, 0.02, motion, rotor, true);
+  const HandPayload hand = fit_hand_payload(model, samples, o.payload);
+  EXPECT_NEAR(hand.mass_kg, p.hand_kg, 0.01 * p.hand_kg);
+  EXPECT_LT((hand.cog_S - p.cog_S).norm(), 0.5e-3);
+  EXPECT_GT(hand.mass_se_kg, 0.0);
+  EXPECT_LT(hand.mass_se_kg, 0.01 * p.hand_kg);
+  const JointFit fit = fit_joint_model(model, hand, samples, o.fit);
   for (int j = 0; j < 5; ++j) {
     SCOPED_TRACE("joint " + std::to_string(j + 1));
     EXPECT_GT(fit.k_tau_se[j], 0.0);
