@@ -50,8 +50,8 @@ void add_calibrate(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--excitation", args->excitation,
                   "sines: a sine per joint (K_tau of joints 2-4 from gravity's torque); fourier: a Fourier series per "
-                  "joint chosen for the regressors' condition, q̈ zero-phase filtered, K_tau of every joint the "
-                  "inertial torques reveal (at least 120 s)")
+                  "joint chosen for the regressors' condition, every signal zero-phase filtered, the hand taken as the "
+                  "payload the wrist sensor weighed, K_tau of every joint the inertial torques reveal (at least 240 s)")
       ->capture_default_str()
       ->check(CLI::IsMember({"sines", "fourier"}));
   cmd->add_option("--max-accel", args->max_accel, "fourier: per-joint acceleration bound, rad/s^2 (default 12)")
@@ -62,7 +62,7 @@ void add_calibrate(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-k-tau-se", args->max_se,
                   "keep the config's K_tau of a joint whose fitted K_tau has a larger relative standard error "
-                  "(default 0.005 sines, 0.01 fourier)")
+                  "(default 0.005 sines, 0.02 fourier)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--filter-hz", args->filter_hz,
                   "fourier: corner of the zero-phase low-pass applied to every signal before the fit, Hz (default 2)")
