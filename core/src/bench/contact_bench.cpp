@@ -70,27 +70,25 @@ config::Values estimator_values(const std::string& name) {
   } else if (name == "static") {
     v.set("estimation.estimator", "static");
     v.set("estimation.arm_wrench_map", "consistent");
-  } else if (name == "momentum_observer") {
+  } else if (name == "momentum_observer" || name == "momentum_observer2") {
     // Ours, beyond the paper: the observer, the force at the contact point located on the isolated
     // link's collision surface (not its end-effector equivalent, nor at the link's centre of mass as
     // contact_link puts it), and isolation thresholds at ~4x the calibrated joint model's residual RMS (about
     // 0.35 N·m on joints 1-3, 0.1 N·m on 4-6 once filtered) instead of the uncalibrated 2 / 0.5 N·m, and
-    // Eq. 8 compensating the hand's inertia as well as its weight, and the observer's gain at 100 1/s
-    // (10 ms): with its pulse guard (estimation.observer_pulse_accel) sudden stops no longer limit it;
-    // at 150 1/s the joint-state noise does (the velocity's noise reaches r through p = M q̇ at
-    // K / (1 + K dt): one-sample spikes on joints 1-2, 0.24 false alarms/min in smooth motion).
-    v.set("estimation.estimator", "momentum_observer");
-    v.set("estimation.observer_gain", "100");
-    v.set("estimation.arm_wrench_map", "contact_point");
-    v.set("estimation.isolation_threshold", "1.5,1.5,1.5,0.4,0.4,0.4");
-    v.set("estimation.hand_inertia", "true");
-  } else if (name == "momentum_observer2") {
-    // The same, with the second-order observer (momentum_observer2.hpp) in place of the first-order one:
-    // the rest of the arm chain as above, so the two differ in the observer alone. 120 rad/s on every
-    // joint (its default): on 1,000 episodes at 8 ms the widest bandwidth that stays within 0.1 false
-    // alarms / min (150 rad/s: 0.24 / min, p95 24 ms instead of 32).
-    v.set("estimation.estimator", "momentum_observer2");
-    v.set("estimation.observer2_bandwidth", "120,120,120,120,120,120");
+    // Eq. 8 compensating the hand's inertia as well as its weight. Both observers share that arm chain,
+    // so the two differ in the observer alone.
+    v.set("estimation.estimator", name);
+    if (name == "momentum_observer") {
+      // The gain at 100 1/s (10 ms): with its pulse guard (estimation.observer_pulse_accel) sudden stops
+      // no longer limit it; at 150 1/s the joint-state noise does (the velocity's noise reaches r through
+      // p = M q̇ at K / (1 + K dt): one-sample spikes on joints 1-2, 0.24 false alarms/min in smooth motion).
+      v.set("estimation.observer_gain", "100");
+    } else {
+      // The second-order observer (momentum_observer2.hpp) at 120 rad/s on every joint (its default): on
+      // 1,000 episodes at 8 ms the widest bandwidth that stays within 0.1 false alarms / min (150 rad/s:
+      // 0.24 / min, p95 24 ms instead of 32).
+      v.set("estimation.observer2_bandwidth", "120,120,120,120,120,120");
+    }
     v.set("estimation.arm_wrench_map", "contact_point");
     v.set("estimation.isolation_threshold", "1.5,1.5,1.5,0.4,0.4,0.4");
     v.set("estimation.hand_inertia", "true");

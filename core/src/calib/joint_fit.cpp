@@ -47,6 +47,16 @@ std::vector<double> filtfilt(const std::vector<double>& x, double corner_hz, dou
   return y;
 }
 
+// filtfilt of each of the six components of a series, in place.
+void filtfilt_each(std::vector<Vector6>& series, double corner_hz, double dt) {
+  std::vector<double> v(series.size());
+  for (int c = 0; c < 6; ++c) {
+    for (std::size_t k = 0; k < series.size(); ++k) v[k] = series[k][c];
+    v = filtfilt(v, corner_hz, dt);
+    for (std::size_t k = 0; k < series.size(); ++k) series[k][c] = v[k];
+  }
+}
+
 // The q̇ that q̈ is differentiated from: the measured one, or low-passed (JointFitSettings::qdd_filter_hz).
 std::vector<Vector6> velocities_for_acceleration(const std::vector<CalibrationSample>& samples, double corner_hz) {
   std::vector<Vector6> out;
@@ -55,12 +65,7 @@ std::vector<Vector6> velocities_for_acceleration(const std::vector<CalibrationSa
   const double dt = (samples.back().t_s - samples.front().t_s) / static_cast<double>(samples.size() - 1);
   if (!(dt > 0.0) || !(corner_hz < 0.5 / dt))
     throw CalibrationError("calibration: the q̈ filter's corner must lie below half the sampling rate");
-  for (int j = 0; j < 6; ++j) {
-    std::vector<double> v;
-    for (const auto& s : samples) v.push_back(s.qd[j]);
-    v = filtfilt(v, corner_hz, dt);
-    for (std::size_t k = 0; k < v.size(); ++k) out[k][j] = v[k];
-  }
+  filtfilt_each(out, corner_hz, dt);
   return out;
 }
 
@@ -97,13 +102,7 @@ HandPayload fit_hand_payload(const model::RobotModel& model, const std::vector<C
       const CalibrationSample& s = samples[static_cast<std::size_t>(k)];
       V_B[static_cast<std::size_t>(k)] = model.jacobian(model::Frame::Sensor, s.q) * s.qd;
     }
-    if (filter)
-      for (int c = 0; c < 6; ++c) {
-        std::vector<double> v;
-        for (const auto& x : V_B) v.push_back(x[c]);
-        v = filtfilt(v, settings.filter_hz, dt);
-        for (std::size_t k = 0; k < v.size(); ++k) V_B[k][c] = v[k];
-      }
+    if (filter) filtfilt_each(V_B, settings.filter_hz, dt);
     for (Eigen::Index k = 0; k < n; ++k) {
       const auto i0 = static_cast<std::size_t>(std::max<Eigen::Index>(0, k - 1));
       const auto i1 = static_cast<std::size_t>(std::min<Eigen::Index>(n - 1, k + 1));
