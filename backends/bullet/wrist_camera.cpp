@@ -418,8 +418,8 @@ void WristCamera::finish() {
   // planted at the path and overwrites what it points to.
   std::vector<uchar> png;
   if (!cv::imencode(".png", gl_->frame_bgr, png)) throw CameraError("cannot encode " + settings_.png_path);
-  refuse_unsafe_output(settings_.png_path);
   try {
+    sdk::check_output_path(settings_.png_path);  // a link planted since configure: refused, the file kept
     sdk::write_file_atomically(settings_.png_path, std::string(png.begin(), png.end()));
   } catch (const sdk::OutputFileError& e) {
     throw CameraError(e.what());

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <string>
 
 #include "netft_protocol.hpp"
 
@@ -18,10 +19,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
     uint32_t lost = 0;
     const auto verdict = tracker.update(r.rdt_sequence, &lost);
     if (verdict != netft::SequenceTracker::Verdict::kGap && lost != 0) std::abort();
-    (void)netft::describe_status(r.status);
-    if (netft::status_is_fault(r.status) != (netft::classify_status(r.status) == netft::StatusClass::kLinkError ||
-                                             netft::classify_status(r.status) == netft::StatusClass::kFault))
-      std::abort();
+    // A healthy record (status 0) names no condition and is never a fault; any other names its bits.
+    const bool names_bits = netft::describe_status(r.status).find(": ") != std::string::npos;
+    if (names_bits == (r.status == 0)) std::abort();
+    if (r.status == 0 && netft::status_is_fault(r.status)) std::abort();
     for (const double w : netft::wrench_SI(r, calibration))
       if (!std::isfinite(w)) std::abort();
   }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "view/base64.hpp"
 #include "view/camera_channel.hpp"
 #include "view/mcap_reader.hpp"
 
@@ -76,6 +77,19 @@ int run(const std::vector<std::string>& args) {
 }
 
 }  // namespace
+
+// RFC 4648's own test vectors (section 10), and a byte above 0x7f.
+TEST(Base64, EncodesTheRfc4648TestVectors) {
+  using haptel::view::base64;
+  EXPECT_EQ(base64(""), "");
+  EXPECT_EQ(base64("f"), "Zg==");
+  EXPECT_EQ(base64("fo"), "Zm8=");
+  EXPECT_EQ(base64("foo"), "Zm9v");
+  EXPECT_EQ(base64("foob"), "Zm9vYg==");
+  EXPECT_EQ(base64("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(base64(std::string("\xff\xfe", 2)), "//4=");
+}
 
 TEST(CameraChannel, TheJpegDecodesToTheFramesPixels) {
   const Image im = test_image(64, 48);

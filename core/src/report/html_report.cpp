@@ -13,6 +13,7 @@
 #include "report/trial_timeline.hpp"
 #include "study/fig10_trials.hpp"
 #include "study/figures.hpp"
+#include "view/base64.hpp"
 
 namespace haptel::report {
 
@@ -58,26 +59,6 @@ std::string inline_svg(const fs::path& p) {
   const std::size_t start = svg.find("<svg");
   if (start == std::string::npos) throw ReportError(p.string() + ": not an SVG file");
   return "<div class=\"figure\">" + svg.substr(start) + "</div>\n";
-}
-
-std::string base64(const std::string& bytes) {
-  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  std::size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
-                       static_cast<unsigned char>(bytes[i + 2]);
-    for (int k = 18; k >= 0; k -= 6) out += digits[(v >> k) & 63];
-  }
-  if (const std::size_t rest = bytes.size() - i; rest > 0) {
-    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
-    if (rest == 2) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
-    out += digits[(v >> 18) & 63];
-    out += digits[(v >> 12) & 63];
-    out += rest == 2 ? digits[(v >> 6) & 63] : '=';
-    out += '=';
-  }
-  return out;
 }
 
 std::string number(const json& j, const char* key, const char* format) {
@@ -177,7 +158,7 @@ std::string write_html_report(const std::string& dir_text, bool png) {
        << inline_svg(dir / "paths.svg");
   if (fs::exists(dir / "camera.png"))
     html << "<h2>The wrist camera's last frame</h2>\n<img alt=\"wrist camera\" src=\"data:image/png;base64,"
-         << base64(file_text(dir / "camera.png")) << "\">\n";
+         << view::base64(file_text(dir / "camera.png")) << "\">\n";
   html << "</body></html>\n";
   const fs::path out = dir / "report.html";
   std::ofstream file(out);

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "view/base64.hpp"
 #include "view/schemas.hpp"
 
 namespace haptel::view {
@@ -57,19 +58,8 @@ bool encode_rgb(const Image& image, int quality, unsigned char** out, unsigned l
   return true;
 }
 
-std::string base64(const std::vector<uint8_t>& bytes) {
-  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t n = (uint32_t{bytes[i]} << 16) | (i + 1 < bytes.size() ? uint32_t{bytes[i + 1]} << 8 : 0) |
-                       (i + 2 < bytes.size() ? uint32_t{bytes[i + 2]} : 0);
-    out += digits[(n >> 18) & 63];
-    out += digits[(n >> 12) & 63];
-    out += i + 1 < bytes.size() ? digits[(n >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? digits[n & 63] : '=';
-  }
-  return out;
+std::string base64_of(const std::vector<uint8_t>& bytes) {
+  return base64(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace
@@ -95,7 +85,7 @@ std::string camera_message(const Image& image, const std::string& frame_id) {
   const int64_t t_ns = image.t_ns < 0 ? 0 : image.t_ns;
   const nlohmann::json msg = {{"timestamp", {{"sec", t_ns / 1'000'000'000}, {"nsec", t_ns % 1'000'000'000}}},
                               {"frame_id", frame_id},
-                              {"data", base64(encode_jpeg(image))},
+                              {"data", base64_of(encode_jpeg(image))},
                               {"format", "jpeg"}};
   return msg.dump();
 }

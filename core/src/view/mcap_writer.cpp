@@ -135,8 +135,7 @@ void McapWriter::flush_chunk() {
     mcap::end_record(o, rec);
   }
   index.message_index_length = b.size() - indexes_start;
-  write(b);
-  std::fflush(file_);
+  write(b);  // unbuffered (open_output_file): the chunk is on disk when this returns
   chunk_index_.push_back(std::move(index));
   chunk_.clear();
   chunk_messages_.clear();
