@@ -32,7 +32,7 @@ std::string control_script(const ControlScriptConfig& c) {
   auto line = [&s](int depth, const std::string& text) {
     s += std::string(2 * static_cast<std::size_t>(depth), ' ') + text + "\n";
   };
-  line(0, "def haptel_speedj():");
+  line(0, std::string("def ") + kControlProgramName + "():");
   line(1, "# haptel ur_rtde backend: joint velocity streaming through RTDE registers " + reg(b, 0) + "..");
   line(1, "session = " + std::to_string(c.session));
   line(1, "accel = " + num(c.accel_rad_s2));

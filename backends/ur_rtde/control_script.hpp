@@ -16,6 +16,9 @@
 
 namespace haptel::ur_rtde {
 
+// The name of the control program (its `def`): the controller's messages about it carry this name.
+inline constexpr const char* kControlProgramName = "haptel_speedj";
+
 enum ScriptMode : int32_t {
   kModeIdle = 0,      // written by activate(): no command yet, the program waits at rest
   kModeHold = 1,      // zero joint velocity

@@ -316,7 +316,7 @@ class UrRtdeBackend final : public sdk::Backend {
     for (const RobotMessage& m : messages) {
       if (m.kind == RobotMessage::kText) w->said += (w->said.empty() ? "" : "; ") + m.text;
       if (m.kind == RobotMessage::kRuntimeException) return m.describe();
-      const bool ours = m.kind == RobotMessage::kKey && m.text == "haptel_speedj";
+      const bool ours = m.kind == RobotMessage::kKey && m.text == kControlProgramName;
       if (ours && m.title == "PROGRAM_XXX_STARTED") w->started = true;
       if (ours && m.title == "PROGRAM_XXX_STOPPED" && w->started)
         return "the program stopped before it reported ready" + (w->said.empty() ? "" : " (it said: " + w->said + ")");

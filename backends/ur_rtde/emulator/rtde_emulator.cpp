@@ -27,6 +27,10 @@ namespace haptel::ur_rtde::emulator {
 
 namespace {
 
+// rad/s²: how hard the controller brakes the arm when it stops a program itself (the RTDE watchdog, a
+// dashboard stop) or holds it after a safety pause.
+constexpr double kStopAccel = 10.0;
+
 // ---- byte helpers (deliberately not the backend's)
 void w16(std::vector<uint8_t>& b, uint16_t v) {
   b.push_back(static_cast<uint8_t>(v >> 8));
@@ -179,8 +183,7 @@ struct LintError {
 
 LintError syntax_error(std::size_t index, const std::vector<std::string>& lines, const std::string& what) {
   const std::string code = index < lines.size() ? lines[index] : "";
-  return {what, static_cast<int32_t>(index + 1), 0,
-          "syntax_error_on_line:" + std::to_string(index + 1) + ":" + code + ":"};
+  return {what, static_cast<int32_t>(index + 1), 0, syntax_error_text(static_cast<int64_t>(index + 1), code)};
 }
 
 LintError lint_urscript(const std::string& text, const std::vector<std::string>& missing) {
@@ -342,7 +345,6 @@ struct RtdeEmulator::Impl {
     std::string wd_var, wd_action;
     double wd_hz = 0;
     bool stopping = false;  // the controller ends it (RTDE watchdog, dashboard stop): the arm stops first
-    double stop_accel = 10.0;
     std::string end_reason;
     std::size_t record = 0;  // its entry in snap.programs
   };
@@ -763,7 +765,7 @@ struct RtdeEmulator::Impl {
         time_s() - input_update_time[p.wd_var] > 1.0 / p.wd_hz) {
       p.stopping = true;  // the controller stops the program: the arm decelerates
       p.end_reason = "rtde watchdog";
-      approach({}, p.stop_accel);
+      approach({}, kStopAccel);
       return;
     }
     Controller host(this);
@@ -792,7 +794,7 @@ struct RtdeEmulator::Impl {
     } else if (!program) {
       if (std::any_of(qd.begin(), qd.end(), [](double v) { return v != 0; })) approach(zero, 5.0);
     } else if (program->stopping || paused_by_safety) {
-      approach(zero, program->stop_accel);
+      approach(zero, kStopAccel);
       if (program->stopping && std::all_of(qd.begin(), qd.end(), [](double v) { return v == 0; }))
         end_program(program->end_reason);
     } else {

@@ -66,9 +66,7 @@ class ExprParser {
   }
 
  private:
-  [[noreturn]] void syntax() const {
-    fail(line_, peek().column, "syntax_error_on_line:" + std::to_string(line_) + ":" + raw_ + ":");
-  }
+  [[noreturn]] void syntax() const { fail(line_, peek().column, syntax_error_text(line_, raw_)); }
   void tokenize(const std::string& t, int first_column) {
     std::size_t i = 0;
     while (i < t.size()) {
@@ -93,8 +91,7 @@ class ExprParser {
         i = j;
       } else if (c == '"') {
         const std::size_t j = t.find('"', i + 1);
-        if (j == std::string::npos)
-          fail(line_, col, "syntax_error_on_line:" + std::to_string(line_) + ":" + raw_ + ":");
+        if (j == std::string::npos) fail(line_, col, syntax_error_text(line_, raw_));
         toks_.push_back({Tok::kStr, t.substr(i + 1, j - i - 1), 0, false, col});
         i = j + 1;
       } else {
@@ -102,7 +99,7 @@ class ExprParser {
         const bool pair = two == "==" || two == "!=" || two == "<=" || two == ">=";
         const std::string op = pair ? two : std::string(1, c);
         if (std::string("+-*/%()[],<>").find(c) == std::string::npos && !pair)
-          fail(line_, col, "syntax_error_on_line:" + std::to_string(line_) + ":" + raw_ + ":");
+          fail(line_, col, syntax_error_text(line_, raw_));
         toks_.push_back({Tok::kOp, op, 0, false, col});
         i += op.size();
       }
@@ -293,9 +290,7 @@ class BlockParser {
   void next() { ++at_; }
 
  private:
-  [[noreturn]] static void syntax(const Line& l) {
-    fail(l.number, 0, "syntax_error_on_line:" + std::to_string(l.number) + ":" + l.raw + ":");
-  }
+  [[noreturn]] static void syntax(const Line& l) { fail(l.number, 0, syntax_error_text(l.number, l.raw)); }
   static ExprP expression(const Line& l, const std::string& text, std::size_t offset) {
     return ExprParser(text, l.number, l.indent + 1 + static_cast<int>(offset), l.raw).parse_all();
   }
@@ -637,16 +632,14 @@ std::unique_ptr<UrScriptProgram> UrScriptProgram::parse(const std::string& text,
   try {
     if (lines.empty() || !(lines.front().code.rfind("def ", 0) == 0 || lines.front().code.rfind("sec ", 0) == 0) ||
         lines.front().code.back() != ':')
-      fail(1, 0, "syntax_error_on_line:1:" + (lines.empty() ? std::string() : lines.front().raw) + ":");
+      fail(1, 0, syntax_error_text(1, lines.empty() ? std::string() : lines.front().raw));
     const Line def = lines.front();
     BlockParser p(std::vector<Line>(lines.begin() + 1, lines.end()));
     auto impl = std::make_unique<Impl>();
     impl->body = p.block();
-    if (!p.at_end("end"))
-      fail(def.number, 0, "syntax_error_on_line:" + std::to_string(def.number) + ":" + def.raw + ":");
+    if (!p.at_end("end")) fail(def.number, 0, syntax_error_text(def.number, def.raw));
     p.next();
-    if (const Line* extra = p.current())
-      fail(extra->number, 0, "syntax_error_on_line:" + std::to_string(extra->number) + ":" + extra->raw + ":");
+    if (const Line* extra = p.current()) fail(extra->number, 0, syntax_error_text(extra->number, extra->raw));
     impl->frames.push_back({&impl->body, 0, nullptr});
     return std::unique_ptr<UrScriptProgram>(new UrScriptProgram(std::move(impl)));
   } catch (const Failure& f) {

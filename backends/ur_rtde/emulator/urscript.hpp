@@ -19,6 +19,11 @@ namespace haptel::ur_rtde::emulator {
 // A line of URScript without its '#' comment (a '#' inside a string literal is no comment).
 std::string strip_comment(const std::string& line);
 
+// The text a controller's runtime message carries for a line it cannot parse (1-based line, as written).
+inline std::string syntax_error_text(int64_t line, const std::string& raw) {
+  return "syntax_error_on_line:" + std::to_string(line) + ":" + raw + ":";
+}
+
 // What a program acts on: the controller around it.
 class UrScriptHost {
  public:

@@ -11,7 +11,9 @@ namespace haptel::view {
 
 inline std::string base64(std::string_view bytes) {
   static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  const auto byte = [&](std::size_t i) { return i < bytes.size() ? uint32_t{static_cast<unsigned char>(bytes[i])} : 0u; };
+  const auto byte = [&](std::size_t i) {
+    return i < bytes.size() ? uint32_t{static_cast<unsigned char>(bytes[i])} : 0u;
+  };
   std::string out;
   out.reserve((bytes.size() + 2) / 3 * 4);
   for (std::size_t i = 0; i < bytes.size(); i += 3) {
