@@ -5,8 +5,9 @@
 // - every channel has one message per log row (or per ROWS_PER_MESSAGE rows), each valid against its
 //   channel's schema, which a JSON Schema (2020-12) validator compiles (ajv, strict), and a foxglove.*
 //   message also against Foxglove's own published JSON Schema of that name (@foxglove/schemas);
-// - the first and last /tf equal forward kinematics of the log's q computed here from the URDF's joint
-//   origins and axes (a second, independent method), within 1e-6 m, and E equals the log's E columns;
+// - the first and last /tf equal forward kinematics of the log's q from the URDF's joint origins and axes
+//   (tests/js/live/lib/urdf_fk.mjs: a second, independent method), within 1e-6 m, and E equals the log's
+//   E columns;
 // - a copy cut in the middle of a chunk still gives, through McapStreamReader, exactly the messages of the
 //   chunks before the cut, and `haptel report CUT.mcap --json` counts the same.
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
@@ -17,6 +18,7 @@ import { execFileSync } from "node:child_process";
 import { readFileSync, writeFileSync, mkdtempSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
+import { forwardKinematics, parseUrdf, quatMatrix } from "../live/lib/urdf_fk.mjs";
 
 // The package is CommonJS without an exports map for its jsonschema folder.
 const foxgloveSchemas = createRequire(import.meta.url)("@foxglove/schemas/dist/jsonschema/index.js");
@@ -47,68 +49,9 @@ const col = (name) => {
   return i;
 };
 
-// ---- forward kinematics from the URDF -------------------------------------------------------------
-const matmul = (A, B) => A.map((r, i) => B[0].map((_, j) => r.reduce((s, _, k) => s + A[i][k] * B[k][j], 0)));
-function rpyToMatrix([r, p, y]) {
-  const [cr, sr, cp, sp, cy, sy] = [Math.cos(r), Math.sin(r), Math.cos(p), Math.sin(p), Math.cos(y), Math.sin(y)];
-  return [
-    [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-    [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-    [-sp, cp * sr, cp * cr],
-  ];
-}
-function axisAngle([x, y, z], a) {
-  const n = Math.hypot(x, y, z);
-  [x, y, z] = [x / n, y / n, z / n];
-  const c = Math.cos(a), s = Math.sin(a), t = 1 - c;
-  return [
-    [t * x * x + c, t * x * y - s * z, t * x * z + s * y],
-    [t * x * y + s * z, t * y * y + c, t * y * z - s * x],
-    [t * x * z - s * y, t * y * z + s * x, t * z * z + c],
-  ];
-}
-const homogeneous = (R, p) => [[...R[0], p[0]], [...R[1], p[1]], [...R[2], p[2]], [0, 0, 0, 1]];
-const numbers = (s, fallback) => (s === undefined ? fallback : s.trim().split(/\s+/).map(Number));
-const attr = (tag, name) => new RegExp(`${name}="([^"]*)"`).exec(tag)?.[1];
-
-const urdf = readFileSync(urdfPath, "utf8").replace(/<!--[\s\S]*?-->/g, "");
-const joints = new Map(); // child link -> joint
-for (const m of urdf.matchAll(/<joint\b([^>]*)>([\s\S]*?)<\/joint>/g)) {
-  const body = m[2];
-  const origin = /<origin\b[^>]*>/.exec(body)?.[0] ?? "";
-  const axis = /<axis\b[^>]*>/.exec(body)?.[0] ?? "";
-  joints.set(attr(/<child\b[^>]*>/.exec(body)[0], "link"), {
-    name: attr(m[1], "name"),
-    type: attr(m[1], "type"),
-    parent: attr(/<parent\b[^>]*>/.exec(body)[0], "link"),
-    xyz: numbers(attr(origin, "xyz"), [0, 0, 0]),
-    rpy: numbers(attr(origin, "rpy"), [0, 0, 0]),
-    axis: numbers(attr(axis, "xyz"), [1, 0, 0]),
-  });
-}
-function chainTo(link) {
-  const out = [];
-  for (let l = link; joints.has(l); l = joints.get(l).parent) out.unshift(joints.get(l));
-  return out;
-}
-// q1..q6: the moving joints base to tip, on the chain to the hand.
-const moving = chainTo("hand").filter((j) => j.type !== "fixed").map((j) => j.name);
-check(moving.length === 6, `six moving joints on the chain to hand, got ${moving.length}`);
-function fk(link, q) {
-  let T = homogeneous([[1, 0, 0], [0, 1, 0], [0, 0, 1]], [0, 0, 0]);
-  for (const j of chainTo(link)) {
-    T = matmul(T, homogeneous(rpyToMatrix(j.rpy), j.xyz));
-    if (j.type !== "fixed") T = matmul(T, homogeneous(axisAngle(j.axis, q[moving.indexOf(j.name)]), [0, 0, 0]));
-  }
-  return T;
-}
-function rotate(qt, v) {
-  // v' = q v q*, q = {x,y,z,w}
-  const { x, y, z, w } = qt;
-  const [vx, vy, vz] = v;
-  const tx = 2 * (y * vz - z * vy), ty = 2 * (z * vx - x * vz), tz = 2 * (x * vy - y * vx);
-  return [vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz), vz + w * tz + (x * ty - y * tx)];
-}
+// ---- forward kinematics from the URDF (tests/js/live/lib/urdf_fk.mjs, independent of haptel's model) ----
+const urdf = parseUrdf(urdfPath);
+check(urdf.movable.length === 6, `six moving joints in the URDF, got ${urdf.movable.length}`);
 
 // ---- the full file through the indexed reader ----------------------------------------------------
 const bytes = new Uint8Array(readFileSync(file));
@@ -196,16 +139,17 @@ function checkTf(message, row) {
       check(err < 1e-6, `/tf E equals the log's E columns (error ${err} m)`);
       continue;
     }
-    const T = fk(x.child_frame_id, q);
-    const err = Math.hypot(T[0][3] - p[0], T[1][3] - p[1], T[2][3] - p[2]);
-    // The frame's axes too: R e_k equals the FK's column k.
-    let axisErr = 0;
-    for (let k = 0; k < 3; k++) {
-      const e = [0, 0, 0];
-      e[k] = 1;
-      const r = rotate(x.rotation, e);
-      axisErr = Math.max(axisErr, Math.hypot(r[0] - T[0][k], r[1] - T[1][k], r[2] - T[2][k]));
+    const T = forwardKinematics(urdf, q)[x.child_frame_id];
+    if (!T) {
+      check(false, `/tf ${x.child_frame_id}: no such link in the URDF`);
+      continue;
     }
+    const err = Math.hypot(T[3] - p[0], T[7] - p[1], T[11] - p[2]);
+    // The frame's axes too: the rotation's column k equals the FK's column k.
+    const R = quatMatrix(x.rotation);
+    let axisErr = 0;
+    for (let k = 0; k < 3; k++)
+      axisErr = Math.max(axisErr, Math.hypot(R[k] - T[k], R[3 + k] - T[4 + k], R[6 + k] - T[8 + k]));
     maxError = Math.max(maxError, err);
     check(err < 1e-6, `/tf ${x.child_frame_id}: position off FK by ${err} m`);
     check(axisErr < 1e-6, `/tf ${x.child_frame_id}: axes off FK by ${axisErr}`);
