@@ -77,7 +77,7 @@ void emulate(const EmulateArgs& a) {
   so.asset_dir = assets;
   so.urdf_path = (fs::path(assets) / "urdf" / "ur5.urdf").string();
   so.scene_path = find_asset(a.scene, assets);
-  so.period_s = ro.major >= 5 ? 0.002 : 0.008;
+  so.period_s = em::RtdeEmulator::step_s_for(ro.major);  // the arm steps with the controller
   std::unique_ptr<em::SimulatedUr5> arm;
   std::unique_ptr<em::NetftEmulator> box;
   std::unique_ptr<em::RtdeEmulator> robot;

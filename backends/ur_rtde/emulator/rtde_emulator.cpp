@@ -872,7 +872,7 @@ RtdeEmulator::RtdeEmulator(RtdeEmulatorOptions o) : impl_(new Impl) {
   impl_->current = o.current_A;
   impl_->robot_mode = o.robot_mode;
   impl_->safety_mode = o.safety_mode;
-  step_s_ = o.major >= 5 ? 0.002 : 0.008;
+  step_s_ = step_s_for(o.major);
   impl_->dt = step_s_;
   rtde_port_ = o.rtde_port;
   script_port_ = o.secondary_port;

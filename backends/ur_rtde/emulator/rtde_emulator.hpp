@@ -103,6 +103,8 @@ class RtdeEmulator {
   uint16_t primary_port() const { return primary_port_; }
   uint16_t dashboard_port() const { return dashboard_port_; }
   double step_s() const { return step_s_; }
+  // A controller's step: 8 ms on a CB3 (major version 3), 2 ms on an e-Series (5).
+  static double step_s_for(int major) { return major >= 5 ? 0.002 : 0.008; }
 
   RtdeSnapshot snapshot() const;
   // Waits until pred(snapshot) holds (checked after every controller tick); false after timeout_s.
